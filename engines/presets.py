@@ -1,0 +1,166 @@
+"""The thesis' case studies as named factories (chapter 5); each returns a valid description.
+
+Shared data of all cases (Tables 4, 6, 8, 10, 13): piston 0.5 kg, crank throw 45 mm, rod 150 mm
+(massless), bore 80 mm, crank inertia 0.006 kg m^2, crankshaft 400000 Nm/rad with 2 Nm s/rad
+relative damping, 4000 rpm, flywheel 1 kg m^2 unless the thesis says otherwise.
+"""
+
+import math
+from collections.abc import Callable
+
+from engines.description import (
+    Crankshaft,
+    Cranktrain,
+    Cylinder,
+    Flywheel,
+    Gas,
+    Geometry,
+    Load,
+    Masses,
+)
+
+THESIS_SPEED_RPM = 4000.0  # Nominal speed of the thesis' steady-state cases.
+THESIS_MEAN_GAS_MOMENT_NM = 45.50  # Mean gas moment per cylinder of the shipped curve at 4000 rpm.
+THESIS_GEOMETRY = Geometry(crank_radius_m=0.045, rod_length_m=0.150, bore_m=0.080)
+THESIS_MASSES = Masses(piston_kg=0.5, crank_inertia_kgm2=0.006)
+THESIS_CRANKSHAFT = Crankshaft(stiffness_nm_per_rad=(400000.0,), relative_damping_nms_per_rad=(2.0,))
+
+
+def firing_order_cylinders(
+    order: list[int] | tuple[int, ...],
+    intervals_deg: list[float] | tuple[float, ...] | float,
+    first_firing_deg: float = 360.0,
+    cycle_deg: float = 720.0,
+    axial_pitch_m: float = 0.0,
+) -> tuple[Cylinder, ...]:
+    """Cylinders (numbered 1..n from the flywheel) from a firing order and firing intervals.
+
+    ``order`` lists cylinder numbers in firing sequence, e.g. ``[1, 3, 4, 2]``; ``intervals_deg``
+    the shaft angle from each firing to the next (one per cylinder, or one number for all).
+    The first cylinder of the order fires at ``first_firing_deg``.
+    """
+    n = len(order)
+    if sorted(order) != list(range(1, n + 1)):
+        raise ValueError(f"order must be a permutation of 1..{n}, got {list(order)}")
+    gaps = [float(intervals_deg)] * n if isinstance(intervals_deg, int | float) else [float(g) for g in intervals_deg]
+    if len(gaps) not in (n, n - 1):
+        raise ValueError(f"intervals_deg must hold 1, {n - 1} or {n} values, got {len(gaps)}")
+    firing = {}
+    angle = first_firing_deg
+    for k, cylinder_number in enumerate(order):
+        firing[cylinder_number] = angle % cycle_deg
+        if k < len(gaps):
+            angle += gaps[k]
+    return tuple(
+        Cylinder(
+            tdc_deg=firing[i] % 360.0,
+            firing_deg=firing[i],
+            axial_position_m=(i - 1) * axial_pitch_m,
+        )
+        for i in range(1, n + 1)
+    )
+
+
+def thesis_1cyl_nogas() -> Cranktrain:
+    """Thesis 5.1, Table 4: one cylinder, no gas, flywheel 1 kg m^2, no load."""
+    return Cranktrain(
+        name="one-cylinder without gas, thesis 5.1",
+        speed_rpm=THESIS_SPEED_RPM,
+        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),),
+        geometry=THESIS_GEOMETRY,
+        masses=THESIS_MASSES,
+        crankshaft=THESIS_CRANKSHAFT,
+        flywheel=Flywheel(inertia_kgm2=1.0),
+        load=Load(kind="none"),
+        gas=Gas(kind="none"),
+    )
+
+
+def thesis_2cyl_nogas() -> Cranktrain:
+    """Thesis 5.2, Table 6: two cranks at 0 and 180 deg, no gas, flywheel 1 kg m^2, no load."""
+    return Cranktrain(
+        name="two-cylinder without gas, thesis 5.2",
+        speed_rpm=THESIS_SPEED_RPM,
+        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),
+                   Cylinder(tdc_deg=180.0, firing_deg=540.0, axial_position_m=0.09)),
+        geometry=THESIS_GEOMETRY,
+        masses=THESIS_MASSES,
+        crankshaft=THESIS_CRANKSHAFT,
+        flywheel=Flywheel(inertia_kgm2=1.0),
+        load=Load(kind="none"),
+        gas=Gas(kind="none"),
+    )
+
+
+def thesis_1cyl_gas() -> Cranktrain:
+    """Thesis 5.3, Table 8: one cylinder with gas and a speed-proportional load.
+
+    The thesis' load coefficient (0.10577 Nm s/rad) balances its measured curve; ours balances
+    the shipped curve (mean gas moment 45.50 Nm at 4000 rpm) at the nominal speed.
+    """
+    omega = THESIS_SPEED_RPM * math.pi / 30.0
+    return Cranktrain(
+        name="one-cylinder with gas, thesis 5.3",
+        speed_rpm=THESIS_SPEED_RPM,
+        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),),
+        geometry=THESIS_GEOMETRY,
+        masses=THESIS_MASSES,
+        crankshaft=THESIS_CRANKSHAFT,
+        flywheel=Flywheel(inertia_kgm2=1.0),
+        load=Load(kind="damping", coefficient_nms_per_rad=round(THESIS_MEAN_GAS_MOMENT_NM / omega, 6)),
+        gas=Gas(kind="default"),
+    )
+
+
+def thesis_2cyl_gas() -> Cranktrain:
+    """Thesis 5.4, Table 10: two cylinders, firing 1-2 at 180/540 deg, load = mean gas moment."""
+    return Cranktrain(
+        name="two-cylinder with gas, thesis 5.4",
+        speed_rpm=THESIS_SPEED_RPM,
+        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),
+                   Cylinder(tdc_deg=180.0, firing_deg=540.0, axial_position_m=0.09)),
+        geometry=THESIS_GEOMETRY,
+        masses=THESIS_MASSES,
+        crankshaft=THESIS_CRANKSHAFT,
+        flywheel=Flywheel(inertia_kgm2=1.0),
+        load=Load(kind="mean_gas"),
+        gas=Gas(kind="default"),
+    )
+
+
+def thesis_4cyl_gas() -> Cranktrain:
+    """Thesis 5.5, Table 13: inline four, firing order 1-3-4-2 at 180 deg, flywheel 0.5 kg m^2."""
+    return Cranktrain(
+        name="four-cylinder with gas, thesis 5.5",
+        speed_rpm=THESIS_SPEED_RPM,
+        cylinders=firing_order_cylinders([1, 3, 4, 2], 180.0, axial_pitch_m=0.09),
+        geometry=THESIS_GEOMETRY,
+        masses=THESIS_MASSES,
+        crankshaft=THESIS_CRANKSHAFT,
+        flywheel=Flywheel(inertia_kgm2=0.5),
+        load=Load(kind="mean_gas"),
+        gas=Gas(kind="default"),
+    )
+
+
+PRESETS: dict[str, Callable[[], Cranktrain]] = {
+    "thesis-1cyl-nogas": thesis_1cyl_nogas,
+    "thesis-2cyl-nogas": thesis_2cyl_nogas,
+    "thesis-1cyl-gas": thesis_1cyl_gas,
+    "thesis-2cyl-gas": thesis_2cyl_gas,
+    "thesis-4cyl-gas": thesis_4cyl_gas,
+}
+DEFAULT_PRESET = "thesis-2cyl-gas"  # The example the app opens with.
+
+
+def preset(name: str) -> Cranktrain:
+    """The named preset; KeyError lists the known names."""
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        raise KeyError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}") from None
+
+
+def describe_presets() -> list[dict[str, str]]:
+    """``[{"name", "description"}]`` for every preset, the description the factory's first line."""
+    return [{"name": k, "description": (f.__doc__ or "").strip().splitlines()[0]} for k, f in PRESETS.items()]
