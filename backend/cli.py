@@ -1,0 +1,124 @@
+"""The ``cranksim`` command line: presets, running a model on a description file, serving the app.
+
+Exit codes: 0 success, 1 the model ran and failed (its message on stderr), 2 invalid input
+(a one-line message naming the field on stderr; never a traceback).
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from backend.export import result_csv
+from engines.description import from_dict, to_dict
+from engines.errors import SpecError
+from engines.models import MODELS, available_models, run_model
+from engines.presets import describe_presets, preset
+
+EXIT_FAILED = 1  # The model ran and reported a failure.
+EXIT_USAGE = 2  # Invalid input or arguments.
+
+
+def parse_option(text: str) -> tuple[str, object]:
+    """``key=value`` with the value parsed as JSON where it parses (``400``, ``false``), else a string."""
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise SpecError("options", f"expected key=value, got {text!r}")
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
+def load_description(path: str):
+    try:
+        text = Path(path).read_text()
+    except OSError as err:
+        raise SpecError("FILE", f"cannot read {path}: {err.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise SpecError("FILE", f"{path} is not valid JSON (line {err.lineno}: {err.msg})") from None
+    return from_dict(data)
+
+
+def cmd_presets(args) -> int:
+    for item in describe_presets():
+        print(f"{item['name']:<20} {item['description']}")
+    return 0
+
+
+def cmd_preset(args) -> int:
+    try:
+        spec = preset(args.name)
+    except KeyError as err:
+        raise SpecError("NAME", err.args[0]) from None
+    print(json.dumps(to_dict(spec), indent=2))
+    return 0
+
+
+def cmd_run(args) -> int:
+    spec = load_description(args.file)
+    options = dict(parse_option(o) for o in args.option)
+    if args.model not in available_models():
+        raise SpecError("--model", f"must be one of {', '.join(available_models())}, got {args.model!r}")
+    result = run_model(args.model, spec, options).to_dict()
+    text = result_csv(result) if args.format == "csv" else json.dumps(result, indent=1) + "\n"
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        sys.stdout.write(text)
+    if result["status"] != "succeeded":
+        print(f"cranksim: {result['model']} {result['status']}: {result['message']}", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def cmd_serve(args) -> int:
+    import uvicorn
+
+    from backend.main import create_app
+
+    uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="cranksim", description="Conceptual design of engine cranktrains.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("presets", help="list the preset cranktrains", description="List the presets.")
+    p.set_defaults(func=cmd_presets)
+
+    p = sub.add_parser("preset", help="print a preset's description JSON", description="Print a preset as JSON.")
+    p.add_argument("name", help="preset name (see `cranksim presets`)")
+    p.set_defaults(func=cmd_preset)
+
+    p = sub.add_parser("run", help="run a model on a description file", description="Run a model on a description.")
+    p.add_argument("file", help="cranktrain description JSON")
+    p.add_argument("--model", "-m", default="kinetostatic", help=f"one of: {', '.join(MODELS)}")
+    p.add_argument("-o", dest="option", action="append", default=[], metavar="KEY=VALUE",
+                   help="model option, value parsed as JSON where it parses (repeatable)")
+    p.add_argument("--out", help="write the result to this file instead of stdout")
+    p.add_argument("--format", choices=("json", "csv"), default="json", help="result format (default json)")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("serve", help="start the web app and REST API", description="Serve the app with uvicorn.")
+    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--port", type=int, default=8000)
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: CRANKSIM_WORKERS or cores)")
+    p.set_defaults(func=cmd_serve)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except SpecError as err:
+        print(f"cranksim: invalid input: {err}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,88 @@
+"""The table of models: name -> module, options class and run function, with one way to run any of them.
+
+Every model module exposes an options dataclass and ``run_<model>(spec, options, progress=None)``
+returning a :class:`~engines.results.ModelResult`. A progress callback
+``progress(fraction, message) -> bool`` may be passed to every model; a model that runs long
+calls it now and then and stops with status ``"cancelled"`` when it returns False. Invalid
+options raise SpecError naming ``options.<key>``. Modules are imported on first use, so a model
+whose module is absent is simply not available.
+"""
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from engines.description import Cranktrain
+from engines.options import parse_options
+from engines.results import ModelResult, failed, non_finite_names
+
+Progress = Callable[[float, str], bool]
+
+
+@dataclass(frozen=True)
+class ModelEntry:
+    """Where a model lives and what it does."""
+
+    module: str
+    options_class: str
+    run_function: str
+    description: str
+
+    def load(self) -> tuple[type, Callable]:
+        """The options class and the run function (imports the module)."""
+        mod = importlib.import_module(self.module)
+        return getattr(mod, self.options_class), getattr(mod, self.run_function)
+
+
+MODELS: dict[str, ModelEntry] = {
+    "kinetostatic": ModelEntry("engines.kinetostatic", "KinetostaticOptions", "run_kinetostatic",
+                               "constant crank speed: piston kinematics, mass and gas forces, free forces, torque"),
+    "analytic": ModelEntry("engines.analytic", "AnalyticOptions", "run_analytic",
+                           "rigid shaft, energy method: fluctuating speed, steady-state load, initial speed"),
+    "flywheel-sizing": ModelEntry("engines.flywheel_sizing", "FlywheelSizingOptions", "run_flywheel_sizing",
+                                  "flywheel inertia for a target cyclic irregularity"),
+    "frequency": ModelEntry("engines.torsion_response", "FrequencyOptions", "run_frequency",
+                            "equivalent torsional model, forced response in the frequency domain at one speed"),
+    "frequency-sweep": ModelEntry("engines.torsion_sweep", "FrequencySweepOptions", "run_frequency_sweep",
+                                  "torsional response against engine speed, critical speeds, Campbell data"),
+    "mbs": ModelEntry("engines.cranktrain_mbs", "MbsOptions", "run_mbs",
+                      "multibody simulation started in steady state"),
+    "mbs-runup": ModelEntry("engines.cranktrain_mbs", "RunupOptions", "run_mbs_runup",
+                            "multibody run-up over speed: transient torsional response"),
+    "compare": ModelEntry("engines.compare", "CompareOptions", "run_compare",
+                          "kinetostatic, analytic, MBS and frequency side by side with the Table-14 metric"),
+}
+
+
+def available_models() -> dict[str, str]:
+    """``{name: description}`` of the models whose module is present."""
+    out = {}
+    for name, entry in MODELS.items():
+        try:
+            entry.load()
+        except (ImportError, AttributeError):
+            continue
+        out[name] = entry.description
+    return out
+
+
+def model_options(name: str, options: dict | None):
+    """The parsed options of model ``name``; KeyError for an unknown model, SpecError for bad options."""
+    if name not in MODELS:
+        raise KeyError(f"unknown model {name!r}; known: {', '.join(MODELS)}")
+    options_class, _ = MODELS[name].load()
+    return parse_options(options_class, options)
+
+
+def run_model(
+    name: str, spec: Cranktrain, options: dict | None = None, progress: Progress | None = None
+) -> ModelResult:
+    """Run model ``name`` on ``spec`` with options from a mapping; a result with NaN becomes a failure."""
+    parsed = model_options(name, options)
+    _, run = MODELS[name].load()
+    result = run(spec, parsed, progress)
+    if result.ok:
+        bad = non_finite_names(result.scalars) + non_finite_names(result.series)
+        if bad:
+            return failed(name, spec, f"the model produced non-finite values in {', '.join(bad[:5])}")
+    return result
