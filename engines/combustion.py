@@ -71,14 +71,14 @@ class CombustionParams:
     compression_ratio: float = 10.5  # eps = (V_c + V_d) / V_c, typical spark-ignition full load.
     kappa_unburned: float = 1.34  # Polytropic exponent of the fresh charge (compression).
     kappa_burned: float = 1.27  # Polytropic exponent of the burned gas (expansion).
-    fuel_energy_j: float = 1268.71  # Fuel energy per cycle at eta_v = 1 [J]; backend/gas_tables.py calibrates it.
+    fuel_energy_j: float = 1273.59  # Fuel energy per cycle at eta_v = 1 [J]; backend/gas_tables.py calibrates it.
     intake_pressure_pa: float = 1.0e5  # Charge pressure at eta_v = 1 (naturally aspirated, ram tuned).
     reference_speed_rpm: float = 4000.0  # N_ref of the speed laws.
-    burn_duration_deg: float = 50.0  # Wiebe duration da_burn at N_ref [deg].
-    burn_exponent: float = 0.25  # Growth of the burn duration with speed.
+    burn_duration_deg: float = 60.0  # Wiebe duration da_burn at N_ref [deg].
+    burn_exponent: float = 0.2  # Growth of the burn duration with speed.
     wiebe_a: float = 6.908  # Wiebe efficiency parameter: x_b = 0.999 at the end of the duration.
     wiebe_m: float = 2.0  # Wiebe shape parameter.
-    ca50_atdc_deg: float = 8.0  # 50 % burned this many degrees after firing TDC.
+    ca50_atdc_deg: float = 7.0  # 50 % burned this many degrees after firing TDC.
     vol_eff_peak_rpm: float = 4500.0  # N_v: speed of the best volumetric efficiency.
     vol_eff_curvature: float = 0.05  # c_v of eta_v = 1 - c_v ln(N / N_v)^2.
     heat_loss_ref: float = 0.12  # Wall heat loss, fraction of the fuel energy, at N_ref.

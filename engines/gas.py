@@ -42,13 +42,12 @@ CURVE_CACHE_SIZE = 1024  # Curves kept by gas_curve (one per Gas source, cycle a
 _COLUMN = re.compile(r"^p_(\d+(?:\.\d+)?)rpm_pa$")  # Pressure column name of the shipped CSV.
 
 
-def _uniform_rows(a: np.ndarray, cycle_deg: float) -> tuple[float, int] | None:
-    """``(step, n_cycle)`` if every row of ``a`` (last axis) is a uniform grid, modulo the cycle, whose
-    step divides the cycle; None otherwise."""
-    n = a.shape[-1]
+def _grid_step(rows: np.ndarray, cycle_deg: float) -> tuple[float, int] | None:
+    """``(step, n_cycle)`` if every row of the 2-D array ``rows`` is a uniform grid (wrap-arounds by
+    the cycle allowed) whose step divides the cycle into ``n_cycle`` parts; None otherwise."""
+    n = rows.shape[1]
     if n < 8:
         return None
-    rows = a.reshape(-1, n)
     steps = np.diff(rows, axis=1)
     h = float(steps[0, 0] % cycle_deg)
     if not 0.0 < h < cycle_deg / 2:
@@ -56,10 +55,25 @@ def _uniform_rows(a: np.ndarray, cycle_deg: float) -> tuple[float, int] | None:
     n_cycle = round(cycle_deg / h)
     if abs(n_cycle * h - cycle_deg) > UNIFORM_TOL_DEG * n_cycle or n_cycle > MAX_FFT_OVERSAMPLING * n:
         return None
-    half = 0.5 * cycle_deg
-    if np.max(np.abs((steps - h + half) % cycle_deg - half)) > UNIFORM_TOL_DEG:
+    off = np.abs(steps - h) > UNIFORM_TOL_DEG
+    if off.any() and np.max(np.abs(steps[off] - h + cycle_deg)) > UNIFORM_TOL_DEG:
         return None
     return cycle_deg / n_cycle, n_cycle
+
+
+def _synthesise_grid(cycle_deg: float, mean: float, cos_c: np.ndarray, sin_c: np.ndarray, start_deg: np.ndarray,
+                     n_cycle: int, n: int) -> np.ndarray:
+    """The series at ``start_deg[i] + j * cycle_deg / n_cycle`` for j < n, shape (len(start_deg), n), by one
+    inverse real FFT per row (needs ``harmonics < n_cycle / 2``)."""
+    harmonics = len(cos_c)
+    phase = np.exp(1j * (2.0 * np.pi / cycle_deg) * np.outer(start_deg, np.arange(1, harmonics + 1)))
+    spectrum = np.zeros((len(start_deg), n_cycle // 2 + 1), dtype=complex)
+    spectrum[:, 0] = n_cycle * mean
+    spectrum[:, 1:harmonics + 1] = (0.5 * n_cycle) * (cos_c - 1j * sin_c) * phase
+    one_cycle = np.fft.irfft(spectrum, n=n_cycle, axis=1)
+    if n <= n_cycle:
+        return one_cycle[:, :n]
+    return np.take(one_cycle, np.arange(n) % n_cycle, axis=1)
 
 
 def _synthesise(cycle_deg: float, mean: float, cos_c: np.ndarray, sin_c: np.ndarray, angles) -> np.ndarray:
@@ -68,23 +82,12 @@ def _synthesise(cycle_deg: float, mean: float, cos_c: np.ndarray, sin_c: np.ndar
     harmonics = len(cos_c)
     if harmonics == 0 or a.size == 0:
         return np.full(a.shape, mean)
-    grid = _uniform_rows(a, cycle_deg) if a.ndim >= 1 else None
-    if grid is not None and grid[1] // 2 > harmonics:
-        # Uniform rows: one inverse real FFT per row, phase-shifted to the row's first angle.
-        step, n_cycle = grid
+    if a.ndim >= 1:
         rows = a.reshape(-1, a.shape[-1])
-        k = np.arange(1, harmonics + 1)
-        phase = np.exp(1j * (2.0 * np.pi / cycle_deg) * np.outer(rows[:, 0], k))
-        spectrum = np.zeros((rows.shape[0], n_cycle // 2 + 1), dtype=complex)
-        spectrum[:, 0] = n_cycle * mean
-        spectrum[:, 1:harmonics + 1] = (0.5 * n_cycle) * (cos_c - 1j * sin_c) * phase
-        one_cycle = np.fft.irfft(spectrum, n=n_cycle, axis=1)
-        n = a.shape[-1]
-        if n <= n_cycle:
-            out = one_cycle[:, :n]
-        else:
-            out = np.take(one_cycle, np.arange(n) % n_cycle, axis=1)
-        return out.reshape(a.shape)
+        grid = _grid_step(rows, cycle_deg)
+        if grid is not None and grid[1] // 2 > harmonics:
+            out = _synthesise_grid(cycle_deg, mean, cos_c, sin_c, rows[:, 0], grid[1], a.shape[-1])
+            return out.reshape(a.shape)
     x = (2.0 * np.pi / cycle_deg) * a[..., None] * np.arange(1, harmonics + 1)
     return mean + np.cos(x) @ cos_c + np.sin(x) @ sin_c
 
@@ -284,7 +287,13 @@ def gas_force_n(spec: Cranktrain, shaft_deg, speed_rpm: float | None = None) -> 
     if gas.kind == "none":
         return np.zeros((spec.n_cylinders, shaft.size))
     curve = gas_curve(gas, spec.cycle, spec.speed_rpm if speed_rpm is None else speed_rpm)
-    p = curve.pressure_pa(cylinder_cycle_deg(spec, shaft))
+    grid = _grid_step(shaft[None, :], spec.cycle_deg)
+    if grid is not None and grid[1] // 2 > curve.harmonics:
+        # Fast path: every cylinder sees the same uniform grid, shifted by its firing angle.
+        start = cylinder_cycle_deg(spec, shaft[:1])[:, 0]
+        p = _synthesise_grid(spec.cycle_deg, curve.mean_pa, curve.cos_pa, curve.sin_pa, start, grid[1], shaft.size)
+    else:
+        p = curve.pressure_pa(cylinder_cycle_deg(spec, shaft))
     return (p - gas.crankcase_pressure_pa) * spec.geometry.piston_area_m2
 
 
