@@ -36,6 +36,7 @@ from engines.kinematics import slider_crank
 DEFAULT_TABLE_FILE = "default_gas_pressure.csv"  # Shipped tables in engines/data/ (backend/gas_tables.py).
 UNIFORM_TOL_DEG = 1e-9  # Largest deviation of an angle from a uniform grid for the FFT path.
 MAX_FFT_OVERSAMPLING = 4  # FFT path only when the grid covers at least 1/4 of the cycle.
+SCAVENGE_DEG = 20.0  # Half width of the two-stroke blend around BDC of the default curve [deg].
 MOMENT_STEP_DEG = 0.25  # Shaft-angle step of the mean-moment quadrature (spectrally accurate).
 MAX_CONDITION = 1e8  # Largest condition number of the least-squares design matrix.
 CURVE_CACHE_SIZE = 1024  # Curves kept by gas_curve (one per Gas source, cycle and speed).
@@ -194,14 +195,30 @@ def default_tables() -> tuple[PressureTable, ...]:
     return _read_default_tables()
 
 
+def _smoothstep(t):
+    """C2 step from 0 (t <= 0) to 1 (t >= 1)."""
+    t = np.clip(t, 0.0, 1.0)
+    return t**3 * (10.0 - 15.0 * t + 6.0 * t * t)
+
+
 def _two_stroke_window(table: PressureTable) -> PressureTable:
-    """The four-stroke table's 180..540 window as a 360-degree two-stroke table: p2(a) = p4(360 + wrap(a))."""
+    """The four-stroke table's 180..540 window as a 360-degree two-stroke table.
+
+    ``p2(a) = p4(360 + wrap(a))``, ``wrap`` to [-180, 180): expansion for a in [0, 180), compression
+    (``p4(a)``) for a in [180, 360). The two branches do not meet at BDC (blowdown is not over at
+    540 deg, and exhaust and intake pressure differ), so within SCAVENGE_DEG of BDC they are blended,
+    ``p2 = (1 - S) p4(a + 360) + S p4(a)`` with the C2 smoothstep ``S`` (scavenging). Without the blend
+    the jump would ring through the whole Fourier fit. Needs a four-stroke table on a grid that
+    holds both ``a`` and ``a + 360`` for every angle of the window (the shipped 2-degree grid).
+    """
     a4 = np.asarray(table.crank_deg)
-    keep = (a4 >= 180.0) & (a4 < 540.0)
-    a2 = (a4[keep] - 360.0) % 360.0
-    order = np.argsort(a2)
-    return PressureTable(speed_rpm=table.speed_rpm, crank_deg=tuple(a2[order].tolist()),
-                         pressure_pa=tuple(np.asarray(table.pressure_pa)[keep][order].tolist()))
+    p4 = np.asarray(table.pressure_pa)
+    a2 = a4[a4 < 360.0]
+    expansion = np.interp(a2 + 360.0, a4, p4)
+    compression = np.interp(a2, a4, p4)
+    s = _smoothstep((a2 - (180.0 - SCAVENGE_DEG)) / (2.0 * SCAVENGE_DEG))
+    return PressureTable(speed_rpm=table.speed_rpm, crank_deg=tuple(a2.tolist()),
+                         pressure_pa=tuple(((1.0 - s) * expansion + s * compression).tolist()))
 
 
 def _fit_checked(table: PressureTable, cycle_deg: float, harmonics: int, field: str) -> GasCurve:
@@ -247,7 +264,8 @@ def gas_curve(gas: Gas, cycle: str, speed_rpm: float) -> GasCurve:
     - kind ``none``: the constant crankcase pressure (zero gas force).
     - kind ``default``: the shipped four-stroke tables. For a two-stroke engine the four-stroke
       curve's 180..540 window around firing TDC is used, ``p2(a) = p4(360 + wrap(a))`` with ``wrap``
-      to [-180, 180): expansion, blowdown and, after BDC, the four-stroke compression stroke.
+      to [-180, 180): expansion, blowdown and, after BDC, the four-stroke compression stroke, with a
+      smooth blend of the two within SCAVENGE_DEG of BDC (see ``_two_stroke_window``).
     - kind ``table``: the user's tables (angles over the cylinder's own cycle).
 
     Several speeds: the fitted coefficients are interpolated linearly between the neighbouring
