@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines.description import Cranktrain
-from engines.kinematics import slider_crank
+from engines.kinematics import SliderCrankState, slider_crank
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,19 @@ def crank_angles_rad(spec: Cranktrain, shaft_deg: np.ndarray) -> np.ndarray:
     return np.deg2rad(np.asarray(shaft_deg, dtype=float)[None, :] - tdc)
 
 
+def _kinematics_by_tdc(spec: Cranktrain, theta: np.ndarray, g) -> SliderCrankState:
+    """Slider-crank kinematics of every cylinder, evaluated once per distinct TDC angle (cylinders
+    sharing a crank throw angle share their kinematics, e.g. pairs in an inline four)."""
+    tdc = [c.tdc_deg for c in spec.cylinders]
+    distinct = sorted(set(tdc))
+    if len(distinct) == len(tdc):
+        return slider_crank(theta, g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
+    rows = [tdc.index(t) for t in distinct]
+    which = np.array([distinct.index(t) for t in tdc])
+    kin = slider_crank(theta[rows], g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
+    return SliderCrankState(**{name: getattr(kin, name)[which] for name in SliderCrankState.__dataclass_fields__})
+
+
 def cylinder_forces(
     spec: Cranktrain,
     shaft_deg: np.ndarray,
@@ -73,7 +86,7 @@ def cylinder_forces(
     """
     g = spec.geometry
     theta = crank_angles_rad(spec, shaft_deg)
-    kin = slider_crank(theta, g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
+    kin = _kinematics_by_tdc(spec, theta, g)
     omega = np.asarray(omega_rad_s, dtype=float)
     alpha = np.asarray(alpha_rad_s2, dtype=float)
     m_osc, m_rot, r = spec.oscillating_mass_kg, spec.rotating_mass_kg, g.crank_radius_m
@@ -81,12 +94,12 @@ def cylinder_forces(
     accel = kin.ddu * omega**2 + kin.du * alpha
     piston_force = gas_force_n - m_osc * accel
     rod_force = piston_force / kin.cos_beta
-    cos_theta, sin_theta = np.cos(theta), np.sin(theta)
+    cos_theta, sin_theta = kin.cos_theta, kin.sin_theta
 
     bank = np.deg2rad([c.bank_deg for c in spec.cylinders])[:, None]
     axis_x, axis_y = np.sin(bank), np.cos(bank)
-    psi = theta + bank
-    pin_x, pin_y = np.sin(psi), np.cos(psi)
+    pin_x = sin_theta * axis_y + cos_theta * axis_x  # sin(theta + bank)
+    pin_y = cos_theta * axis_y - sin_theta * axis_x  # cos(theta + bank)
     centrifugal = m_rot * r * omega**2
     tangential_inertia = m_rot * r * alpha
     axial_inertia = m_osc * accel

@@ -117,8 +117,9 @@ class Masses:
 
 
 def _values(name: str, value, lo: float, hi: float, unit: str) -> tuple[float, ...]:
-    items = value if isinstance(value, list | tuple) else [value]
-    return tuple(checks.number(f"{name}[{i}]", v, lo, hi, unit=unit) for i, v in enumerate(items))
+    if not isinstance(value, list | tuple):
+        return (checks.number(name, value, lo, hi, unit=unit),)
+    return tuple(checks.number(f"{name}[{i}]", v, lo, hi, unit=unit) for i, v in enumerate(value))
 
 
 @dataclass(frozen=True)
@@ -159,7 +160,8 @@ def _expand(name: str, values: tuple[float, ...], n: int) -> tuple[float, ...]:
     if len(values) == 1:
         return values * n
     per = "crank" if name.startswith("absolute") else "section"
-    raise SpecError(name, f"must hold 1 or {n} values (one per {per}), got {len(values)}")
+    allowed = "1 value" if n == 1 else f"1 or {n} values"
+    raise SpecError(name, f"must hold {allowed} (one per {per}, or one for all), got {len(values)}")
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ class SliderCrankState:
 
     u, du, ddu : piston travel [m] and its first and second derivatives by theta [m/rad, m/rad^2]
     sin_beta, cos_beta : rod angle from the cylinder axis
+    sin_theta, cos_theta : of the crank angle itself (reused by the force calculation)
     """
 
     u: np.ndarray
@@ -26,6 +27,8 @@ class SliderCrankState:
     ddu: np.ndarray
     sin_beta: np.ndarray
     cos_beta: np.ndarray
+    sin_theta: np.ndarray
+    cos_theta: np.ndarray
 
 
 def slider_crank(theta, crank_radius_m: float, rod_length_m: float, pin_offset_m: float = 0.0) -> SliderCrankState:
@@ -35,18 +38,19 @@ def slider_crank(theta, crank_radius_m: float, rod_length_m: float, pin_offset_m
     sin_t, cos_t = np.sin(theta), np.cos(theta)
     lateral = r * sin_t - e
     axial = np.sqrt(l * l - lateral * lateral)
-    outermost = np.sqrt((l + r) ** 2 - e * e)
-    position = r * cos_t + axial
+    inv_axial = 1.0 / axial
     d_lateral = r * cos_t
-    d_position = -r * sin_t - lateral * d_lateral / axial
-    dd_position = -r * cos_t - (d_lateral * d_lateral - lateral * r * sin_t) / axial - (
-        lateral * d_lateral
-    ) ** 2 / axial**3
-    sin_beta = lateral / l
+    slope = lateral * inv_axial
+    # position s = r cos + axial; u = s_max - s, so du = -ds and ddu = -d2s.
+    du = r * sin_t + slope * d_lateral
+    ddu = r * cos_t + (d_lateral * d_lateral - lateral * r * sin_t) * inv_axial + slope * slope * d_lateral * d_lateral * inv_axial
+    outermost = np.sqrt((l + r) ** 2 - e * e)
     return SliderCrankState(
-        u=outermost - position,
-        du=-d_position,
-        ddu=-dd_position,
-        sin_beta=sin_beta,
+        u=outermost - r * cos_t - axial,
+        du=du,
+        ddu=ddu,
+        sin_beta=lateral / l,
         cos_beta=axial / l,
+        sin_theta=sin_t,
+        cos_theta=cos_t,
     )
