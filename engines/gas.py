@@ -107,6 +107,18 @@ class GasCurve:
     cos_pa: np.ndarray  # shape (harmonics,), coefficient of cos(2 pi k deg / cycle_deg), k = 1..harmonics
     sin_pa: np.ndarray  # shape (harmonics,)
 
+    def __post_init__(self):
+        # Curves are cached and shared: hold read-only float copies of the coefficients.
+        for name in ("cos_pa", "sin_pa"):
+            coef = np.array(getattr(self, name), dtype=float).reshape(-1)
+            coef.setflags(write=False)
+            object.__setattr__(self, name, coef)
+        if self.cos_pa.shape != self.sin_pa.shape:
+            raise ValueError(f"cos_pa and sin_pa must have the same length, got {self.cos_pa.size} and"
+                             f" {self.sin_pa.size}")
+        object.__setattr__(self, "cycle_deg", float(self.cycle_deg))
+        object.__setattr__(self, "mean_pa", float(self.mean_pa))
+
     @property
     def harmonics(self) -> int:
         return len(self.cos_pa)
@@ -162,14 +174,14 @@ def fit_table(crank_deg, pressure_pa, cycle_deg, harmonics) -> GasCurve:
         mean = float(spectrum[0].real)
         cos_c = 2.0 * spectrum[1:h + 1].real
         sin_c = -2.0 * spectrum[1:h + 1].imag
-        return GasCurve(float(cycle_deg), mean, cos_c.copy(), sin_c.copy())
+        return GasCurve(cycle_deg, mean, cos_c, sin_c)
     x = (2.0 * np.pi / cycle_deg) * np.outer(a, np.arange(1, h + 1))
     design = np.hstack([np.ones((n, 1)), np.cos(x), np.sin(x)])
     coef, _, rank, sv = np.linalg.lstsq(design, p, rcond=None)
     if rank < design.shape[1] or sv[0] > MAX_CONDITION * sv[-1]:
         raise SpecError("crank_deg", f"angles are spread too unevenly for a Fourier fit of order {h}"
                                      f" (condition number {sv[0] / sv[-1]:.3g}); sample the cycle more evenly")
-    return GasCurve(float(cycle_deg), float(coef[0]), coef[1:h + 1].copy(), coef[h + 1:].copy())
+    return GasCurve(cycle_deg, coef[0], coef[1:h + 1], coef[h + 1:])
 
 
 def _read_default_tables() -> tuple[PressureTable, ...]:

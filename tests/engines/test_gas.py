@@ -183,6 +183,12 @@ def test_gas_force_on_arbitrary_angles_equals_the_grid():
     assert_allclose(grid.max(), peak, rtol=1e-3)  # 0.5-degree grid against a 0.05-degree one, near the peak.
 
 
+def test_cached_curves_are_read_only():
+    curve = gas_curve(Gas(), "four_stroke", 4000.0)
+    with pytest.raises(ValueError, match="read-only"):
+        curve.cos_pa[0] = 0.0
+
+
 def test_kind_none_gives_zero_force_and_moment():
     spec = thesis_2cyl_gas().with_changes(gas=Gas(kind="none"))
     assert_allclose(gas_force_n(spec, np.arange(0.0, 720.0, 1.0)), 0.0, atol=0)
