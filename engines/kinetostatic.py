@@ -10,14 +10,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines import checks
-from engines.crank_forces import cylinder_forces, free_moments_nm, order_amplitudes
+from engines.crank_forces import cylinder_forces, free_moments_nm
 from engines.description import Cranktrain
 from engines.errors import SpecError
 from engines.gas import gas_force_n
 from engines.results import ModelResult
+from engines.signals import FREE_FORCE_ORDERS, free_force_scalars, torque_scalars
 
-FREE_FORCE_ORDERS = (1, 2, 4, 6)  # Crankshaft orders reported for the free forces.
-
+__all__ = ["FREE_FORCE_ORDERS", "KinetostaticOptions", "crank_moments_nm", "run_kinetostatic", "shaft_grid_deg"]
 
 @dataclass(frozen=True)
 class KinetostaticOptions:
@@ -52,39 +52,30 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
     gas_torque = forces.gas_moment_nm.sum(axis=0)
     moment_transverse, moment_vertical = free_moments_nm(spec, forces)
 
+    series = {
+        "shaft_deg": shaft_deg,
+        "free_force_vertical_n": vertical,
+        "free_force_horizontal_n": horizontal,
+        "torque_nm": torque,
+        "gas_torque_nm": gas_torque,
+        "free_moment_transverse_nm": moment_transverse,
+        "free_moment_vertical_nm": moment_vertical,
+    }
     scalars = {
         "speed_rpm": spec.speed_rpm,
         "omega_rad_s": omega,
         "rod_ratio": spec.geometry.rod_ratio,
         "displacement_m3": spec.displacement_m3,
-        "torque_mean_nm": float(torque.mean()),
-        "torque_max_nm": float(torque.max()),
-        "torque_min_nm": float(torque.min()),
+        **torque_scalars(torque),
         "gas_torque_mean_nm": float(gas_torque.mean()),
         "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
+        **free_force_scalars(series, spec.cycle_deg),
     }
-    for name, signal in (("free_force_vertical", vertical), ("free_force_horizontal", horizontal),
-                         ("free_moment_transverse", moment_transverse), ("free_moment_vertical", moment_vertical)):
-        unit = "n" if name.startswith("free_force") else "nm"
-        scalars[f"{name}_max_{unit}"] = float(signal.max())
-        scalars[f"{name}_min_{unit}"] = float(signal.min())
-        scalars[f"{name}_amplitude_{unit}"] = float(0.5 * (signal.max() - signal.min()))
-        for order, amplitude in order_amplitudes(signal, spec.cycle_deg, FREE_FORCE_ORDERS).items():
-            scalars[f"{name}_order{order}_{unit}"] = amplitude
-
     return ModelResult(
         model="kinetostatic",
         spec=spec,
         scalars=scalars,
-        series={
-            "shaft_deg": shaft_deg,
-            "free_force_vertical_n": vertical,
-            "free_force_horizontal_n": horizontal,
-            "torque_nm": torque,
-            "gas_torque_nm": gas_torque,
-            "free_moment_transverse_nm": moment_transverse,
-            "free_moment_vertical_nm": moment_vertical,
-        },
+        series=series,
         cylinders=[forces.per_cylinder(k) for k in range(spec.n_cylinders)],
     )
 
