@@ -1,0 +1,48 @@
+// The REST API of cranksim (issue 7): every request the page makes goes through here.
+
+export class ApiError extends Error {
+  /** An error answer of the API: `{error, detail, fields: [{path, message}]}` and the HTTP status. */
+  constructor(status, body) {
+    super(body?.detail ? String(body.detail) : `HTTP ${status}`);
+    this.status = status;
+    this.body = body || {};
+    this.fields = Array.isArray(body?.fields) ? body.fields : [];
+  }
+}
+
+async function request(method, path, body) {
+  const init = { method, headers: {} };
+  if (body !== undefined) {
+    init.headers["Content-Type"] = "application/json";
+    init.body = JSON.stringify(body);
+  }
+  const response = await fetch(path, init);
+  const text = await response.text();
+  let data = null;
+  try {
+    data = text ? JSON.parse(text) : null;
+  } catch {
+    data = { error: "bad_response", detail: text.slice(0, 200) };
+  }
+  if (!response.ok) throw new ApiError(response.status, data);
+  return data;
+}
+
+export const getHealth = () => request("GET", "/api/health");
+export const getPresets = () => request("GET", "/api/presets");
+export const getPreset = (name) => request("GET", `/api/presets/${encodeURIComponent(name)}`);
+export const validate = (spec) => request("POST", "/api/validate", spec);
+export const submitJob = (model, spec, options) => request("POST", "/api/jobs", { model, spec, options });
+export const getJob = (id) => request("GET", `/api/jobs/${id}`);
+export const getResult = (id) => request("GET", `/api/jobs/${id}/result`);
+export const cancelJob = (id) => request("DELETE", `/api/jobs/${id}`);
+export const resultCsvUrl = (id) => `/api/jobs/${id}/result?format=csv`;
+
+/** Names of the models the server offers, whatever shape /api/models answers in. */
+export async function getModelNames() {
+  const data = await request("GET", "/api/models");
+  const list = Array.isArray(data) ? data : Array.isArray(data?.data) ? data.data : null;
+  if (list) return list.map((m) => (typeof m === "string" ? m : m.name)).filter(Boolean);
+  if (data && typeof data === "object") return Object.keys(data.models ?? data);
+  return [];
+}

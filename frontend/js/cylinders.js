@@ -1,0 +1,209 @@
+// The cylinder table (TDC, firing, bank angle, axial position, absolute damping), the crankshaft
+// section table (stiffness, relative damping) and the firing-order helper.
+
+import { UNITS, fmtInput } from "./units.js";
+import { setPath } from "./paths.js";
+
+const CYL_COLUMNS = [
+  { key: "tdc_deg", label: "TDC angle", unit: "deg" },
+  { key: "firing_deg", label: "Firing angle", unit: "deg" },
+  { key: "bank_deg", label: "Bank angle", unit: "deg" },
+  { key: "axial_position_m", label: "Axial position", unit: "mm" },
+];
+const SECTION_COLUMNS = [
+  { key: "stiffness_nm_per_rad", label: "Stiffness c", unit: "knm_rad" },
+  { key: "relative_damping_nms_per_rad", label: "Relative damping b", unit: "nms_rad" },
+];
+const ABS_DAMPING = { key: "absolute_damping_nms_per_rad", label: "Absolute damping", unit: "nms_rad" };
+
+/**
+ * Cylinder list from a firing order ("1-3-4-2") and intervals (one number for all, or one per step),
+ * the first cylinder in the order firing at 360° (four-stroke) or 0° (two-stroke). Returns
+ * `{firing_deg, tdc_deg}` per cylinder number, or throws with a message naming the problem.
+ */
+export function anglesFromFiringOrder(orderText, intervalText, count, cycle) {
+  const order = orderText.split(/[\s,;-]+/).filter(Boolean).map(Number);
+  const cycleDeg = cycle === "two_stroke" ? 360 : 720;
+  if (order.length !== count || new Set(order).size !== count || order.some((k) => !(k >= 1 && k <= count && Number.isInteger(k)))) {
+    throw new Error(`firing order must name each of cylinders 1..${count} once`);
+  }
+  let intervals = intervalText.split(/[\s,;]+/).filter(Boolean).map(Number);
+  if (intervals.length === 0) intervals = [cycleDeg / count];
+  if (intervals.some((v) => !Number.isFinite(v) || v < 0)) throw new Error("intervals must be numbers ≥ 0");
+  if (intervals.length === 1) intervals = Array(count - 1).fill(intervals[0]);
+  if (intervals.length < count - 1) throw new Error(`give 1 or ${count - 1} intervals`);
+  const out = Array(count);
+  let angle = cycle === "two_stroke" ? 0 : 360;
+  order.forEach((cyl, i) => {
+    if (i > 0) angle += intervals[i - 1];
+    const firing = ((angle % cycleDeg) + cycleDeg) % cycleDeg;
+    out[cyl - 1] = { firing_deg: firing, tdc_deg: firing % 360 };
+  });
+  return out;
+}
+
+function numberInput(label, path, unit, value) {
+  const input = document.createElement("input");
+  input.type = "number";
+  input.step = "any";
+  input.inputMode = "decimal";
+  input.setAttribute("aria-label", `${label} [${UNITS[unit].label}]`);
+  input.dataset.path = path;
+  input.dataset.target = "spec";
+  input.dataset.unit = unit;
+  input.value = typeof value === "number" ? fmtInput(UNITS[unit].fromSI(value)) : "";
+  input.id = `f-spec-${path.replace(/[^a-z0-9]+/gi, "-")}`;
+  const err = document.createElement("span");
+  err.className = "err";
+  err.id = `${input.id}-err`;
+  input.setAttribute("aria-describedby", err.id);
+  const cell = document.createElement("td");
+  cell.append(input, err);
+  return cell;
+}
+
+function headerRow(columns) {
+  const tr = document.createElement("tr");
+  for (const text of columns) {
+    const th = document.createElement("th");
+    th.scope = "col";
+    th.textContent = text;
+    tr.append(th);
+  }
+  return tr;
+}
+
+/** Fill the spec's crankshaft lists to full length (sections n-1, cranks n) so each has a row. */
+export function expandCrankshaft(spec) {
+  const n = spec.cylinders.length;
+  const cs = spec.crankshaft ?? (spec.crankshaft = {});
+  const fit = (list, len, fallback) => {
+    const items = Array.isArray(list) ? list : list === undefined ? [] : [list];
+    const last = items.length ? items.at(-1) : fallback;
+    return Array.from({ length: len }, (_, i) => (i < items.length ? items[i] : last));
+  };
+  cs.stiffness_nm_per_rad = fit(cs.stiffness_nm_per_rad, n - 1, 400000);
+  cs.relative_damping_nms_per_rad = fit(cs.relative_damping_nms_per_rad, n - 1, 2);
+  cs.absolute_damping_nms_per_rad = fit(cs.absolute_damping_nms_per_rad, n, 0);
+}
+
+/** Render both tables into `root` from the spec; `changed()` after each edit or row change. */
+export function renderCylinders(root, state, changed) {
+  const spec = state.spec;
+  expandCrankshaft(spec);
+  root.replaceChildren();
+  const table = document.createElement("table");
+  table.className = "grid-table";
+  table.id = "cylinder-table";
+  const caption = document.createElement("caption");
+  caption.textContent = `Cylinders (${spec.cylinders.length}; 1 next to the flywheel)`;
+  table.append(caption);
+  table.append(headerRow(["#", ...CYL_COLUMNS.map((c) => `${c.label} [${UNITS[c.unit].label}]`), `${ABS_DAMPING.label} [${UNITS[ABS_DAMPING.unit].label}]`, ""]));
+  spec.cylinders.forEach((cyl, i) => {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th");
+    th.scope = "row";
+    th.textContent = String(i + 1);
+    tr.append(th);
+    for (const c of CYL_COLUMNS) tr.append(numberInput(`Cylinder ${i + 1} ${c.label}`, `cylinders[${i}].${c.key}`, c.unit, cyl[c.key]));
+    tr.append(numberInput(`Cylinder ${i + 1} ${ABS_DAMPING.label}`, `crankshaft.${ABS_DAMPING.key}[${i}]`, ABS_DAMPING.unit, spec.crankshaft[ABS_DAMPING.key][i]));
+    const cell = document.createElement("td");
+    const remove = document.createElement("button");
+    remove.type = "button";
+    remove.textContent = "×";
+    remove.className = "icon";
+    remove.title = `Remove cylinder ${i + 1}`;
+    remove.setAttribute("aria-label", `Remove cylinder ${i + 1}`);
+    remove.disabled = spec.cylinders.length <= 1;
+    remove.addEventListener("click", () => {
+      spec.cylinders.splice(i, 1);
+      spec.crankshaft.absolute_damping_nms_per_rad.splice(i, 1);
+      spec.crankshaft.stiffness_nm_per_rad.splice(Math.max(0, i - 1), 1);
+      spec.crankshaft.relative_damping_nms_per_rad.splice(Math.max(0, i - 1), 1);
+      renderCylinders(root, state, changed);
+      changed("cylinders");
+    });
+    cell.append(remove);
+    tr.append(cell);
+    table.append(tr);
+  });
+  root.append(table);
+
+  const add = document.createElement("button");
+  add.type = "button";
+  add.textContent = "Add cylinder";
+  add.addEventListener("click", () => {
+    const last = spec.cylinders.at(-1) ?? { tdc_deg: 0, firing_deg: 360, bank_deg: 0, axial_position_m: -0.09 };
+    spec.cylinders.push({ ...last, axial_position_m: (last.axial_position_m ?? 0) + 0.09 });
+    expandCrankshaft(spec);
+    renderCylinders(root, state, changed);
+    changed("cylinders");
+  });
+  root.append(add);
+
+  if (spec.cylinders.length > 1) {
+    const sections = document.createElement("table");
+    sections.className = "grid-table";
+    sections.id = "section-table";
+    const cap = document.createElement("caption");
+    cap.textContent = "Crankshaft sections";
+    sections.append(cap);
+    sections.append(headerRow(["Section", ...SECTION_COLUMNS.map((c) => `${c.label} [${UNITS[c.unit].label}]`)]));
+    for (let j = 0; j < spec.cylinders.length - 1; j++) {
+      const tr = document.createElement("tr");
+      const th = document.createElement("th");
+      th.scope = "row";
+      th.textContent = `${j + 1}–${j + 2}`;
+      tr.append(th);
+      for (const c of SECTION_COLUMNS) tr.append(numberInput(`Section ${j + 1} ${c.label}`, `crankshaft.${c.key}[${j}]`, c.unit, spec.crankshaft[c.key][j]));
+      sections.append(tr);
+    }
+    root.append(sections);
+  }
+  root.append(firingHelper(root, state, changed));
+}
+
+function firingHelper(root, state, changed) {
+  const spec = state.spec;
+  const box = document.createElement("div");
+  box.className = "firing-helper";
+  const n = spec.cylinders.length;
+  const cycleDeg = spec.cycle === "two_stroke" ? 360 : 720;
+  const first = spec.cycle === "two_stroke" ? 0 : 360;
+  const byFiring = spec.cylinders.map((c, i) => [(((c.firing_deg - first) % cycleDeg) + cycleDeg) % cycleDeg, i + 1]).sort((a, b) => a[0] - b[0]);
+  const steps = byFiring.slice(1).map((x, k) => x[0] - byFiring[k][0]);
+  const intervals = steps.length && steps.every((d) => Math.abs(d - steps[0]) < 1e-9) ? fmtInput(steps[0]) : steps.map(fmtInput).join(", ") || fmtInput(cycleDeg / n);
+  box.innerHTML = `
+    <div class="field"><label for="firing-order">Firing order</label><input id="firing-order" type="text" value="${byFiring.map((x) => x[1]).join("-")}"></div>
+    <div class="field"><label for="firing-intervals">Firing intervals [°]</label><input id="firing-intervals" type="text" value="${intervals}"></div>
+    <button type="button" id="firing-apply">Set angles from firing order</button>
+    <span class="err" id="firing-err" aria-live="polite"></span>`;
+  box.querySelector("#firing-apply").addEventListener("click", () => {
+    const err = box.querySelector("#firing-err");
+    try {
+      const angles = anglesFromFiringOrder(box.querySelector("#firing-order").value, box.querySelector("#firing-intervals").value, n, spec.cycle);
+      angles.forEach((a, i) => {
+        setPath(spec, `cylinders[${i}].firing_deg`, a.firing_deg);
+        setPath(spec, `cylinders[${i}].tdc_deg`, a.tdc_deg);
+      });
+      err.textContent = "";
+      renderCylinders(root, state, changed);
+      changed("cylinders");
+    } catch (e) {
+      err.textContent = e.message;
+    }
+  });
+  return box;
+}
+
+/** Table inputs write into the spec; bind once on the container. */
+export function bindCylinderInputs(root, state, changed) {
+  root.addEventListener("input", (event) => {
+    const input = event.target;
+    if (!input.dataset.unit) return;
+    const raw = input.value.trim();
+    const value = Number(raw);
+    setPath(state.spec, input.dataset.path, raw === "" || !Number.isFinite(value) ? null : UNITS[input.dataset.unit].toSI(value));
+    changed(input.dataset.path);
+  });
+}

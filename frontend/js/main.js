@@ -1,0 +1,267 @@
+// The design page: wires the set-up form, live validation, runs, plots and sharing together.
+
+import * as api from "./api.js";
+import { buildForm, showFieldErrors, DEFAULT_OPTIONS } from "./form.js";
+import { renderCylinders, bindCylinderInputs, expandCrankshaft } from "./cylinders.js";
+import { renderGasTables } from "./gas.js";
+import { drawResults, drawGasPreview, downloadPng, MODEL_STYLE } from "./plots.js";
+import { Runs, downloadText, slug } from "./runs.js";
+import { differenceRows } from "./results.js";
+import { renderDerived, renderDifferences } from "./tables.js";
+import { decodeSetup, encodeSetup, saveSetup, loadStoredSetup } from "./share.js";
+
+const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
+const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is asked.
+const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas preview job.
+
+// Options each model takes from the solver settings (a model that rejects one gets it dropped).
+const MODEL_OPTIONS = {
+  mbs: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
+  "mbs-runup": ["steps_per_rev", "rho_inf", "speed_from_rpm", "speed_to_rpm"],
+  compare: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
+  "frequency-sweep": ["speed_from_rpm", "speed_to_rpm", "speed_step_rpm"],
+};
+
+const $ = (sel) => document.querySelector(sel);
+const state = { spec: null, options: { ...DEFAULT_OPTIONS }, valid: false, lastPreviewKey: "" };
+let form;
+let runs;
+let validateSeq = 0;
+let validateTimer = 0;
+let previewTimer = 0;
+
+const cycleDeg = () => (state.spec?.cycle === "two_stroke" ? 360 : 720);
+
+function setSpec(spec, options) {
+  state.spec = structuredClone(spec);
+  state.spec.cylinders ??= [];
+  state.spec.gas ??= { kind: "default", harmonics: 50, crankcase_pressure_pa: 1e5 };
+  state.spec.gas.tables ??= [];
+  if (options) state.options = { ...DEFAULT_OPTIONS, ...options };
+  expandCrankshaft(state.spec);
+  renderCylinders($("#cylinders"), state, changed);
+  renderGasTables($("#gas-tables"), state, changed);
+  form.fill(state);
+  updateSectionSelects();
+  scheduleValidate(0);
+  persist();
+}
+
+function changed(path = "") {
+  if (path === "cycle") renderCylinders($("#cylinders"), state, changed);
+  if (path === "gas.kind") renderGasTables($("#gas-tables"), state, changed);
+  form.fill(state);
+  if (path.startsWith("cylinders")) updateSectionSelects();
+  scheduleValidate();
+  persist();
+}
+
+let persistTimer = 0;
+function persist() {
+  clearTimeout(persistTimer);
+  persistTimer = setTimeout(() => saveSetup({ spec: state.spec, options: state.options }), 200);
+}
+
+function scheduleValidate(delay = VALIDATE_DEBOUNCE_MS) {
+  clearTimeout(validateTimer);
+  $("#validation-status").textContent = "checking…";
+  $("#validation-status").dataset.state = "checking";
+  validateTimer = setTimeout(runValidate, delay);
+}
+
+async function runValidate() {
+  const seq = ++validateSeq;
+  const spec = structuredClone(state.spec);
+  try {
+    const answer = await api.validate(spec);
+    if (seq !== validateSeq) return;
+    state.valid = true;
+    showFieldErrors([]);
+    $("#form-errors").replaceChildren();
+    setStatus("valid", "valid");
+    renderDerived($("#derived"), answer?.derived ?? {});
+    schedulePreview(answer?.spec ?? spec);
+  } catch (err) {
+    if (seq !== validateSeq) return;
+    state.valid = false;
+    const fields = err.fields?.length ? err.fields : [{ path: "", message: err.message }];
+    const unclaimed = showFieldErrors(fields);
+    const list = $("#form-errors");
+    list.replaceChildren(...unclaimed.map((f) => {
+      const li = document.createElement("li");
+      li.textContent = f.path ? `${f.path}: ${f.message}` : String(f.message);
+      return li;
+    }));
+    setStatus(err.status === 422 ? "invalid" : "error", err.status === 422 ? `${fields.length} error${fields.length > 1 ? "s" : ""}` : "server error");
+  }
+}
+
+function setStatus(kind, text) {
+  const badge = $("#validation-status");
+  badge.dataset.state = kind;
+  badge.textContent = text;
+}
+
+/** Gas preview: a quiet kinetostatic job whenever what the preview depends on has changed. */
+function schedulePreview(spec) {
+  const key = JSON.stringify([spec.gas, spec.geometry, spec.speed_rpm, spec.cycle, spec.cylinders?.length]);
+  if (key === state.lastPreviewKey) return;
+  clearTimeout(previewTimer);
+  previewTimer = setTimeout(async () => {
+    state.lastPreviewKey = key;
+    try {
+      const job = await api.submitJob("kinetostatic", spec, {});
+      let status = job;
+      for (let i = 0; i < 200 && !["succeeded", "failed", "cancelled"].includes(status.status); i++) {
+        await new Promise((r) => setTimeout(r, 150));
+        status = await api.getJob(job.id);
+      }
+      if (status.status === "succeeded") drawGasPreview("plot-gas", await api.getResult(job.id), spec);
+    } catch {
+      state.lastPreviewKey = "";
+    }
+  }, PREVIEW_DEBOUNCE_MS);
+}
+
+function updateSectionSelects() {
+  const n = Math.max(0, (state.spec?.cylinders?.length ?? 1) - 1);
+  for (const sel of [$("#section-select"), $("#sweep-section-select")]) {
+    const keep = sel.value;
+    sel.replaceChildren(new Option("all", "all"), ...Array.from({ length: n }, (_, k) => new Option(`${k + 1} (${k + 1}–${k + 2})`, String(k + 1))));
+    sel.value = [...sel.options].some((o) => o.value === keep) ? keep : "all";
+  }
+}
+
+function redraw() {
+  const visible = runs.visible();
+  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options, cycleDeg: cycleDeg() });
+  const compare = [...visible].reverse().find((r) => r.model === "compare");
+  renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
+}
+
+function onProgress(run) {
+  const active = runs.active();
+  const shown = active.at(-1) ?? run;
+  $("#progress").value = active.length ? shown.progress ?? 0 : run.status === "succeeded" ? 1 : 0;
+  $("#progress-label").textContent = active.length
+    ? `${shown.name}: ${shown.status} ${Math.round(100 * (shown.progress ?? 0))} %${shown.message ? ` — ${shown.message}` : ""}`
+    : `${run.name}: ${run.status}`;
+  $("#cancel").disabled = active.length === 0;
+}
+
+function optionsFor(model) {
+  return Object.fromEntries((MODEL_OPTIONS[model] ?? []).filter((k) => Number.isFinite(state.options[k])).map((k) => [k, state.options[k]]));
+}
+
+async function startRun(model) {
+  $("#cancel").disabled = false;
+  $("#progress").value = 0;
+  $("#progress-label").textContent = `${MODEL_STYLE[model]?.label ?? model}: submitting`;
+  await runs.start(model, state.spec, optionsFor(model));
+}
+
+async function initModels() {
+  let names = [];
+  try {
+    names = await api.getModelNames();
+  } catch (err) {
+    $("#server-status").textContent = `models unavailable: ${err.message}`;
+  }
+  for (const button of document.querySelectorAll("[data-model]")) {
+    const ok = names.includes(button.dataset.model);
+    button.disabled = !ok;
+    const wrap = button.parentElement;
+    wrap.title = ok ? `Run the ${button.dataset.model} model on this set-up` : `Not available yet: the server does not offer the "${button.dataset.model}" model`;
+    button.addEventListener("click", () => startRun(button.dataset.model));
+  }
+}
+
+async function initPresets(preferred) {
+  const select = $("#preset");
+  let presets = [];
+  try {
+    presets = await api.getPresets();
+  } catch (err) {
+    $("#server-status").textContent = `presets unavailable: ${err.message}`;
+  }
+  select.replaceChildren(new Option("— choose a preset —", ""), ...presets.map((p) => {
+    const o = new Option(p.name, p.name);
+    o.title = p.description ?? "";
+    return o;
+  }));
+  select.addEventListener("change", async () => {
+    if (!select.value) return;
+    setSpec(await api.getPreset(select.value));
+    select.title = presets.find((p) => p.name === select.value)?.description ?? "";
+  });
+  if (preferred) {
+    select.value = presets.some((p) => p.name === preferred) ? preferred : "";
+    if (select.value) setSpec(await api.getPreset(select.value));
+  }
+}
+
+function initShare() {
+  $("#copy-link").addEventListener("click", async () => {
+    const url = `${location.origin}${location.pathname}${encodeSetup({ spec: state.spec, options: state.options })}`;
+    try {
+      await navigator.clipboard.writeText(url);
+      $("#server-status").textContent = "link copied";
+    } catch {
+      $("#server-status").textContent = "link is in the address bar";
+    }
+  });
+  $("#download-spec").addEventListener("click", () => {
+    downloadText(`${slug(state.spec.name || "cranktrain")}.json`, JSON.stringify(state.spec, null, 2), "application/json");
+  });
+  $("#open-spec").addEventListener("change", async (e) => {
+    const file = e.target.files[0];
+    if (!file) return;
+    try {
+      setSpec(JSON.parse(await file.text()));
+      $("#preset").value = "";
+    } catch (err) {
+      $("#server-status").textContent = `${file.name}: ${err.message}`;
+    }
+  });
+  for (const button of document.querySelectorAll("button.png")) {
+    button.setAttribute("aria-label", `Download ${button.closest(".card").querySelector("h2").textContent} as PNG`);
+    button.addEventListener("click", () => downloadPng(button.dataset.plot, `cranksim-${button.dataset.plot.replace("plot-", "")}`));
+  }
+}
+
+async function main() {
+  const root = $("#setup-form");
+  form = buildForm(root, { state: () => state, changed });
+  root.querySelector("#group-operation").after($("#group-cylinders"));
+  $("#group-gas").append($("#gas-extra").content.cloneNode(true));
+  bindCylinderInputs($("#cylinders"), state, changed);
+  runs = new Runs($("#run-list"), { onChange: redraw, onProgress });
+  runs.render();
+  $("#cancel").addEventListener("click", () => runs.cancelAll());
+  $("#section-select").addEventListener("change", redraw);
+  $("#sweep-section-select").addEventListener("change", redraw);
+  initShare();
+  api.getHealth().then((h) => { $("#server-status").textContent = `server ${h.status} · ${h.version ?? ""}`; }).catch(() => { $("#server-status").textContent = "server unreachable"; });
+
+  drawGasPreview("plot-gas", null, {});
+  const fromUrl = decodeSetup(location.hash);
+  const stored = fromUrl ? null : loadStoredSetup();
+  const models = initModels();
+  if (fromUrl || stored) {
+    const setup = fromUrl ?? stored;
+    setSpec(setup.spec, setup.options);
+    await initPresets(null);
+  } else {
+    await initPresets(DEFAULT_PRESET);
+  }
+  await models;
+  redraw();
+  document.body.dataset.ready = "true";
+}
+
+window.addEventListener("DOMContentLoaded", () => {
+  main().catch((err) => {
+    $("#server-status").textContent = `start-up failed: ${err.message}`;
+    console.error(err);
+  });
+});

@@ -1,0 +1,190 @@
+// Runs: submit a job, poll its progress, cancel it, keep its result; the run list with checkboxes
+// that choose which runs are overlaid.
+
+import * as api from "./api.js";
+import { MODEL_STYLE } from "./plots.js";
+import { fmt } from "./units.js";
+
+const POLL_MS = 250; // Interval between status polls of a running job.
+const DONE = new Set(["succeeded", "failed", "cancelled"]);
+const MAX_OPTION_RETRIES = 8; // Options a model rejects are dropped one by one, at most this many.
+
+/** The short tag that tells runs apart: "J_F=1 kg m² · 4000 rpm". */
+export function runTag(spec) {
+  const jf = spec.flywheel?.inertia_kgm2;
+  return `J_F=${fmt(jf ?? 0)} kg m² · ${fmt(spec.speed_rpm)} rpm`;
+}
+
+export class Runs {
+  constructor(listEl, { onChange, onProgress }) {
+    this.listEl = listEl;
+    this.runs = [];
+    this.counter = 0;
+    this.onChange = onChange;
+    this.onProgress = onProgress;
+  }
+
+  visible() {
+    return this.runs.filter((r) => r.visible && r.result);
+  }
+
+  active() {
+    return this.runs.filter((r) => !DONE.has(r.status));
+  }
+
+  /** Submit `model` on a copy of `spec`; resolves when the job is finished. */
+  async start(model, spec, options) {
+    const tag = runTag(spec);
+    const base = `${MODEL_STYLE[model]?.label ?? model} · ${tag}`;
+    const same = this.runs.filter((r) => r.baseName === base).length;
+    const run = {
+      key: `run${++this.counter}`, model, baseName: base, name: same ? `${base} (${same + 1})` : base,
+      tag: same ? `${tag} (${same + 1})` : tag, dash: this.runs.length, status: "submitting", progress: 0,
+      message: "", jobId: null, result: null, visible: true, spec: structuredClone(spec), options: { ...options }, dropped: [],
+    };
+    this.runs.push(run);
+    this.render();
+    try {
+      let job;
+      for (let attempt = 0; ; attempt++) {
+        try {
+          job = await api.submitJob(model, run.spec, run.options);
+          break;
+        } catch (err) {
+          const bad = err.fields?.map((f) => String(f.path).replace(/^body\./, "")).find((p) => p.startsWith("options."));
+          if (err.status !== 422 || !bad || attempt >= MAX_OPTION_RETRIES) throw err;
+          delete run.options[bad.slice("options.".length).split(/[.[]/)[0]];
+          run.dropped.push(bad);
+        }
+      }
+      run.jobId = job.id;
+      run.status = job.status ?? "queued";
+      this.render();
+      await this.poll(run);
+    } catch (err) {
+      run.status = "failed";
+      run.message = err.fields?.length ? err.fields.map((f) => `${f.path}: ${f.message}`).join("; ") : err.message;
+      this.render();
+    }
+    this.onChange();
+    return run;
+  }
+
+  async poll(run) {
+    while (!DONE.has(run.status)) {
+      await new Promise((r) => setTimeout(r, POLL_MS));
+      if (run.status === "cancelling") continue;
+      const job = await api.getJob(run.jobId);
+      if (run.status === "cancelling" && !DONE.has(job.status)) continue;
+      run.status = job.status;
+      run.progress = Number.isFinite(job.progress) ? job.progress : run.progress;
+      run.message = job.message ?? "";
+      this.onProgress(run);
+      this.updateRow(run);
+    }
+    if (run.status === "succeeded") {
+      run.result = await api.getResult(run.jobId);
+      if (run.result?.status && run.result.status !== "succeeded") run.message = run.result.message ?? run.result.status;
+      run.progress = 1;
+    }
+    this.onProgress(run);
+    this.render();
+  }
+
+  async cancel(run) {
+    if (!run.jobId || DONE.has(run.status)) return;
+    run.status = "cancelling";
+    this.updateRow(run);
+    try {
+      await api.cancelJob(run.jobId);
+    } catch (err) {
+      run.message = err.message;
+    }
+    run.status = "cancelled";
+  }
+
+  cancelAll() {
+    return Promise.all(this.active().map((r) => this.cancel(r)));
+  }
+
+  remove(run) {
+    this.cancel(run);
+    this.runs = this.runs.filter((r) => r !== run);
+    this.render();
+    this.onChange();
+  }
+
+  updateRow(run) {
+    const row = this.listEl.querySelector(`[data-run="${run.key}"]`);
+    if (!row) return this.render();
+    row.querySelector(".status").textContent = statusText(run);
+    row.dataset.status = run.status;
+  }
+
+  render() {
+    this.listEl.replaceChildren();
+    if (!this.runs.length) {
+      const li = document.createElement("li");
+      li.className = "empty";
+      li.textContent = "No runs yet: press a model button.";
+      this.listEl.append(li);
+      return;
+    }
+    for (const run of this.runs) {
+      const li = document.createElement("li");
+      li.dataset.run = run.key;
+      li.dataset.status = run.status;
+      const id = `show-${run.key}`;
+      const colour = MODEL_STYLE[run.model]?.color ?? "#333";
+      li.innerHTML = `<input type="checkbox" id="${id}" ${run.visible ? "checked" : ""} ${run.result ? "" : "disabled"}>
+        <label for="${id}"><span class="swatch" style="background:${colour}"></span>${escapeHtml(run.name)}</label>
+        <span class="status"></span>
+        <span class="run-actions">
+          <a class="btn-link" data-act="json" href="#" aria-label="Download JSON of ${escapeHtml(run.name)}">JSON</a>
+          <a class="btn-link" data-act="csv" aria-label="Download CSV of ${escapeHtml(run.name)}">CSV</a>
+          <button type="button" class="icon" data-act="remove" aria-label="Remove ${escapeHtml(run.name)}" title="Remove run">×</button>
+        </span>`;
+      li.querySelector(".status").textContent = statusText(run);
+      li.querySelector("input").addEventListener("change", (e) => {
+        run.visible = e.target.checked;
+        this.onChange();
+      });
+      const json = li.querySelector('[data-act="json"]');
+      const csv = li.querySelector('[data-act="csv"]');
+      if (run.result) {
+        json.addEventListener("click", (e) => {
+          e.preventDefault();
+          downloadText(`${slug(run.name)}.json`, JSON.stringify(run.result, null, 1), "application/json");
+        });
+        csv.href = api.resultCsvUrl(run.jobId);
+        csv.download = `${slug(run.name)}.csv`;
+      } else {
+        json.hidden = true;
+        csv.hidden = true;
+      }
+      li.querySelector('[data-act="remove"]').addEventListener("click", () => this.remove(run));
+      this.listEl.append(li);
+    }
+  }
+}
+
+function statusText(run) {
+  const pct = run.status === "running" ? ` ${Math.round(100 * (run.progress ?? 0))} %` : "";
+  const msg = run.status === "failed" || run.status === "cancelled" || (run.result && run.message) ? ` — ${run.message}` : "";
+  const dropped = run.dropped?.length ? ` (ignored ${run.dropped.join(", ")})` : "";
+  return `${run.status}${pct}${msg}${dropped}`;
+}
+
+const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);
+export const slug = (s) => String(s).normalize("NFKD").replace(/[^\w.=-]+/g, "_").replace(/_+/g, "_").replace(/^_|_$/g, "");
+
+export function downloadText(filename, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = document.createElement("a");
+  a.href = url;
+  a.download = filename;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
