@@ -37,6 +37,8 @@ from engines.kinematics import slider_crank
 INERTIA_MODELS = ("frahme", "exact_mean", "crank_only")  # Legal values of the option inertia_model.
 RIGID_BODY_TOL = 1e-8  # An undamped eigenvalue w^2 below this fraction of the largest is a rigid-body mode.
 OSCILLATORY_TOL = 1e-9  # A damped eigenvalue with |Im| below this fraction of the largest |lambda| is real.
+RIGID_LAMBDA_TOL = 1e-6  # A damped eigenvalue with |lambda| below this fraction of the largest is rigid-body
+# (the free chain's double zero is defective: rounding splits it into a pair of size sqrt(eps)).
 PIVOT_TOL = 1e-12  # Relative size of a tridiagonal pivot below which the batched dense solve takes over.
 SOLVE_CHUNK = 4096  # Frequencies per block of the batched solve (keeps the temporaries in cache).
 MEAN_INERTIA_POINTS = 720  # Crank angles per revolution for the exact mean inertia (spectrally accurate).
@@ -290,7 +292,7 @@ def modes(model: TorsionModel) -> Modes:
     a[n:, n:] = -m_inv[:, None] * c
     lam, svec = scipy.linalg.eig(a)
     big = max(np.abs(lam).max(), 1e-300)
-    keep = lam.imag > OSCILLATORY_TOL * big
+    keep = (lam.imag > OSCILLATORY_TOL * big) & (np.abs(lam) > RIGID_LAMBDA_TOL * big)
     order = np.argsort(np.abs(lam[keep]))
     lam_osc = lam[keep][order]
     damped_shapes = _normalise(svec[:n, keep][:, order].T) if lam_osc.size else np.zeros((0, n), complex)
