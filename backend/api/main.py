@@ -1,0 +1,16 @@
+"""The ``/api`` router: health is open, every other route needs the token when one is configured."""
+
+from fastapi import APIRouter, Depends
+
+from backend.api.deps import require_token
+from backend.api.routes import health, jobs, models, presets, validate
+from backend.schemas.errors import responses
+
+api_router = APIRouter()
+api_router.include_router(health.router)
+protected = APIRouter(dependencies=[Depends(require_token)], responses=responses(401))
+protected.include_router(presets.router)
+protected.include_router(models.router)
+protected.include_router(validate.router)
+protected.include_router(jobs.router)
+api_router.include_router(protected)

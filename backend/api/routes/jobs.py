@@ -1,0 +1,76 @@
+import json
+import zlib
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Query, Response
+
+from backend.api.deps import RunnerDep, SettingsDep, StoreDep
+from backend.core.errors import ApiError
+from backend.export import result_csv
+from backend.jobs.store import JobRecord, JobStore
+from backend.jobs.submit import links, prepare, public, submit
+from backend.schemas.errors import responses
+from backend.schemas.jobs import JobCreate, JobCreated, JobPublic, JobsPublic, ResultPublic
+
+router = APIRouter(prefix="/jobs", tags=["jobs"])
+MAX_OFFSET = 2**62  # Larger offsets than SQLite's integers hold are refused.
+
+
+def _job(store: JobStore, job_id: str) -> JobRecord:
+    job = store.get(job_id)
+    if job is None:
+        raise ApiError(404, f"no job with id {job_id!r}")
+    return job
+
+
+@router.post("", status_code=202, response_model=JobCreated, responses=responses(413, 422))
+def create_job(body: JobCreate, response: Response, store: StoreDep, runner: RunnerDep, settings: SettingsDep):
+    """Queue a model run; an identical earlier request's stored result is reused (a new job, already succeeded)."""
+    job = submit(store, prepare(body, settings.MAX_STEPS))
+    if job.status == "queued":
+        runner.wake()
+    response.headers["Location"] = f"/api/jobs/{job.id}"
+    return JobCreated(id=job.id, status=job.status, links=links(job.id))
+
+
+@router.get("", response_model=JobsPublic, responses=responses(422))
+def list_jobs(store: StoreDep, limit: Annotated[int, Query(ge=1, le=1000)] = 50,
+              offset: Annotated[int, Query(ge=0, le=MAX_OFFSET)] = 0):
+    """Jobs, newest first, and how many there are in all."""
+    jobs, count = store.list(limit, offset)
+    return JobsPublic(data=[public(j) for j in jobs], count=count)
+
+
+@router.get("/{job_id}", response_model=JobPublic, responses=responses(404))
+def get_job(job_id: str, store: StoreDep):
+    """Status, progress, message, times of one job."""
+    return public(_job(store, job_id))
+
+
+@router.get("/{job_id}/result", response_model=ResultPublic,
+            responses={**responses(404, 409, 422), 200: {"content": {"text/csv": {}}}})
+def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "json"):  # noqa: A002
+    """The result JSON (the CLI's contract), or its series as CSV; 409 while there is no result."""
+    job = _job(store, job_id)
+    if not job.final:
+        raise ApiError(409, f"job {job_id} is {job.status}; its result is not ready", code="not_ready")
+    blob = store.result(job_id) if job.has_result else None
+    if blob is None:
+        raise ApiError(409, f"job {job_id} {job.status} without a result: {job.message}", code="no_result")
+    text = zlib.decompress(blob)
+    if format == "csv":
+        return Response(result_csv(json.loads(text)), media_type="text/csv",
+                        headers={"Content-Disposition": f'attachment; filename="{job.model}-{job_id}.csv"'})
+    return Response(text, media_type="application/json")
+
+
+@router.delete("/{job_id}", response_model=JobPublic, responses=responses(404))
+def cancel_job(job_id: str, store: StoreDep, runner: RunnerDep):
+    """Cancel a queued or running job (its process is stopped); a finished job is returned unchanged."""
+    outcome = store.cancel(job_id)
+    if outcome is None:
+        raise ApiError(404, f"no job with id {job_id!r}")
+    before, job = outcome
+    if before == "running":
+        runner.cancel(job_id)
+    return public(job)

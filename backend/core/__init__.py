@@ -1,0 +1,1 @@
+"""Settings and the error shape shared by every route."""

@@ -1,0 +1,58 @@
+"""The one settings object of the web app, read from ``CRANKSIM_*`` environment variables.
+
+=========================  ==============================  ==============================================
+variable                   default                         meaning
+=========================  ==============================  ==============================================
+``CRANKSIM_DATA_DIR``      ``./data`` (working directory)  job database ``jobs.sqlite`` (WAL) and results
+``CRANKSIM_WORKERS``       number of cores                 jobs running at once (one process each)
+``CRANKSIM_API_TOKEN``     unset                           bearer token every ``/api`` route but health needs
+``CRANKSIM_MAX_STEPS``     5000000                         largest estimated integrator steps of one job
+``CRANKSIM_JOB_TIMEOUT_S`` 600                             wall time after which a running job is stopped
+``CRANKSIM_CORS_ORIGINS``  empty (CORS off)                comma-separated allowed origins, ``*`` for any
+``CRANKSIM_RETENTION_DAYS``  30                            finished jobs older than this are pruned (0: keep)
+``CRANKSIM_RETENTION_COUNT`` 10000                         at most this many finished jobs kept (0: no limit)
+``CRANKSIM_MAX_BODY_BYTES``  2000000                       larger request bodies get 413
+``CRANKSIM_CANCEL_GRACE_S``  1.0                           time a cancelled job may take to stop by itself
+``CRANKSIM_FRONTEND_DIR``  the repository's ``frontend/``  static files served at ``/``
+``CRANKSIM_TEST_MODELS``   false                           TEST ONLY: registers the ``test-sleep`` model
+=========================  ==============================  ==============================================
+"""
+
+import os
+from pathlib import Path
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+REPO_FRONTEND_DIR = Path(__file__).resolve().parents[2] / "frontend"  # frontend/ next to backend/.
+
+
+def _cores() -> int:
+    return os.cpu_count() or 1
+
+
+class Settings(BaseSettings):
+    """Settings of the app; every field is read from ``CRANKSIM_<NAME>``."""
+
+    model_config = SettingsConfigDict(env_prefix="CRANKSIM_", extra="ignore")
+
+    DATA_DIR: Path = Path("data")
+    WORKERS: int = Field(default_factory=_cores, ge=1, le=256)
+    API_TOKEN: str | None = None
+    MAX_STEPS: int = Field(default=5_000_000, ge=1)
+    JOB_TIMEOUT_S: float = Field(default=600.0, gt=0)
+    CORS_ORIGINS: str = ""
+    RETENTION_DAYS: float = Field(default=30.0, ge=0)
+    RETENTION_COUNT: int = Field(default=10_000, ge=0)
+    MAX_BODY_BYTES: int = Field(default=2_000_000, ge=1024)
+    CANCEL_GRACE_S: float = Field(default=1.0, ge=0)
+    FRONTEND_DIR: Path = REPO_FRONTEND_DIR
+    TEST_MODELS: bool = False
+
+    @property
+    def cors_origins(self) -> list[str]:
+        return [o.strip() for o in self.CORS_ORIGINS.split(",") if o.strip()]
+
+    @property
+    def database_path(self) -> Path:
+        return self.DATA_DIR / "jobs.sqlite"

@@ -1,0 +1,14 @@
+"""Jobs: the durable store, the dispatcher that runs each job in its own process, and limits.
+
+=============  ==================================================================================
+module         job
+=============  ==================================================================================
+``store``      SQLite (WAL) table of jobs and their compressed results; restart recovery, pruning
+``runner``     dispatcher thread: starts one worker process per running job (at most WORKERS),
+               relays progress, enforces cancellation and the timeout
+``worker``     what runs inside a worker process (imported by the forkserver once)
+``limits``     estimated integrator steps of a job, checked against MAX_STEPS before it is queued
+``hashing``    canonical JSON and the content hash used to reuse stored results
+``testing``    TEST ONLY: a slow model registered when CRANKSIM_TEST_MODELS is set
+=============  ==================================================================================
+"""

@@ -1,0 +1,274 @@
+"""The dispatcher: a thread in the server that runs every job in its own worker process.
+
+- At most ``WORKERS`` jobs run at once. Each runs in a fresh process forked by a ``forkserver``
+  (never ``fork`` from this threaded server) that imported numpy and the engines once, so a start
+  costs milliseconds.
+- Progress and the result come back over a pipe; the thread writes them to the store.
+- Cancelling a running job marks it cancelled at once (:meth:`JobStore.cancel`), raises the
+  job's shared cancel flag (its progress callback then returns False) and terminates the process
+  if it has not exited after ``CANCEL_GRACE_S``. A job past ``JOB_TIMEOUT_S`` is terminated and
+  failed. A process that dies without reporting fails its job with the exit code.
+- Stopping the server terminates running processes and puts their jobs back in the queue.
+"""
+
+import json
+import logging
+import multiprocessing as mp
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+from multiprocessing import connection, forkserver
+
+from backend.jobs.store import JobRecord, JobStore
+
+log = logging.getLogger("cranksim.jobs")
+
+START_METHOD = "forkserver"  # Safe with threads, and fast once the server process has imported the engines.
+PRELOAD = ["backend.jobs.worker"]  # Imported once by the forkserver (numpy, engines, models).
+POLL_S = 0.2  # Longest sleep of the dispatcher between checks of timeouts and cancellations.
+PROGRESS_WRITE_S = 0.25  # Shortest time between two progress writes of one job.
+KILL_AFTER_S = 2.0  # Time after SIGTERM before SIGKILL.
+PRUNE_EVERY_S = 600.0  # Time between two prunings of old jobs.
+
+
+@dataclass
+class Running:
+    """A job whose process is alive."""
+
+    job: JobRecord
+    process: mp.process.BaseProcess
+    conn: connection.Connection
+    cancel_flag: object
+    started: float = field(default_factory=time.monotonic)
+    started_wall: float = field(default_factory=time.time)
+    start_s: float | None = None
+    stop_at: float | None = None  # When to terminate (cancellation grace, timeout).
+    stop_reason: tuple[str, str] | None = None  # (status, message) recorded when terminated.
+    terminated_at: float | None = None
+    last_write: float = 0.0
+    pending_progress: tuple[float, str] | None = None
+
+
+class JobRunner:
+    """Runs queued jobs of ``store`` with the limits of ``settings``."""
+
+    def __init__(self, store: JobStore, settings, workers: int | None = None):
+        self.store = store
+        self.settings = settings
+        self.workers = workers or settings.WORKERS
+        self.ctx = mp.get_context(START_METHOD)
+        self.ctx.set_forkserver_preload(PRELOAD)
+        self.running: dict[str, Running] = {}
+        self._cancels: set[str] = set()
+        self._lock = threading.Lock()
+        self._wake_r, self._wake_w = os.pipe()
+        os.set_blocking(self._wake_w, False)
+        os.set_blocking(self._wake_r, False)
+        self._stopping = False
+        self._thread: threading.Thread | None = None
+        self._last_prune = 0.0
+
+    # -- called from request handlers ------------------------------------------------------
+
+    def wake(self) -> None:
+        try:
+            os.write(self._wake_w, b"x")
+        except BlockingIOError:
+            pass  # a wake-up is already pending
+
+    def cancel(self, job_id: str) -> None:
+        """Stop the process of a job that the store already marked cancelled."""
+        with self._lock:
+            self._cancels.add(job_id)
+        self.wake()
+
+    def pids(self) -> dict[str, int]:
+        return {job_id: r.process.pid for job_id, r in list(self.running.items())}
+
+    # -- life cycle ----------------------------------------------------------------------------
+
+    def start(self) -> None:
+        recovered = self.store.recover()
+        if any(recovered.values()):
+            log.warning("jobs interrupted by the last shutdown: %s", recovered)
+        self._prune()
+        # start the forkserver (and its imports) now rather than with the first job
+        threading.Thread(target=forkserver.ensure_running, name="cranksim-forkserver", daemon=True).start()
+        self._thread = threading.Thread(target=self._loop, name="cranksim-dispatcher", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stopping = True
+        self.wake()
+        if self._thread is not None:
+            self._thread.join(timeout=10)
+        for job_id, run in list(self.running.items()):
+            self._kill(run)
+            self.store.requeue(job_id, "re-queued: the server stopped while it ran")
+        self.running.clear()
+        os.close(self._wake_r)
+        os.close(self._wake_w)
+
+    # -- the dispatcher thread -------------------------------------------------------------------
+
+    def _loop(self) -> None:
+        while not self._stopping:
+            try:
+                self._step()
+            except Exception:  # the dispatcher must survive anything a job or the disk throws at it
+                log.exception("dispatcher step failed")
+                time.sleep(POLL_S)
+
+    def _step(self) -> None:
+        self._fill()
+        waitables = [self._wake_r]
+        for run in self.running.values():
+            waitables += [run.conn, run.process.sentinel]
+        ready = connection.wait(waitables, timeout=POLL_S)
+        if self._wake_r in ready:
+            try:
+                os.read(self._wake_r, 4096)
+            except BlockingIOError:
+                pass
+        for job_id, run in list(self.running.items()):
+            if run.conn in ready:
+                self._receive(job_id, run)
+            if job_id in self.running and not run.process.is_alive():
+                self._reap(job_id, run)
+        self._handle_cancels()
+        self._enforce_limits()
+        self._flush_progress()
+        if time.monotonic() - self._last_prune > PRUNE_EVERY_S:
+            self._prune()
+
+    def _fill(self) -> None:
+        while not self._stopping and len(self.running) < self.workers:
+            job = self.store.claim_next()
+            if job is None:
+                return
+            self._launch(job)
+
+    def _launch(self, job: JobRecord) -> None:
+        from backend.jobs.worker import run_job
+
+        task = {"model": job.model, "spec": json.loads(job.spec), "options": json.loads(job.options),
+                "test_models": bool(self.settings.TEST_MODELS)}
+        parent_conn, child_conn = self.ctx.Pipe(duplex=False)
+        flag = self.ctx.RawValue("b", 0)
+        process = self.ctx.Process(target=run_job, args=(child_conn, flag, task), name=f"cranksim-job-{job.id}",
+                                   daemon=True)
+        try:
+            process.start()
+        except Exception as err:
+            log.exception("cannot start a worker process")
+            self.store.finish(job.id, "failed", f"cannot start a worker process: {err}")
+            return
+        finally:
+            child_conn.close()
+        self.running[job.id] = Running(job=job, process=process, conn=parent_conn, cancel_flag=flag,
+                                       started_wall=job.started_at or time.time())
+        self.store.set_worker(job.id, process.pid)
+
+    def _receive(self, job_id: str, run: Running) -> None:
+        while True:
+            try:
+                if not run.conn.poll():
+                    return
+                message = run.conn.recv()
+            except (EOFError, OSError):
+                return
+            kind = message[0]
+            if kind == "started":
+                run.start_s = time.time() - run.started_wall
+            elif kind == "progress":
+                run.pending_progress = (message[1], message[2])
+            elif kind == "done":
+                _, status, text, blob, timings = message
+                self._complete(job_id, run, status, text, blob, timings)
+                return
+
+    def _timings(self, run: Running, extra: dict | None = None) -> dict:
+        out = {"queue_s": max(run.started_wall - run.job.created_at, 0.0)}
+        if run.start_s is not None:
+            out["start_s"] = max(run.start_s, 0.0)
+        out.update(extra or {})
+        out["total_s"] = max(time.time() - run.job.created_at, 0.0)
+        return out
+
+    def _complete(self, job_id: str, run: Running, status: str, message: str, blob, timings: dict) -> None:
+        if status not in ("succeeded", "failed", "cancelled"):
+            status, message = "failed", f"unknown status {status!r} from the model"
+        if status == "cancelled" and not message:
+            message = "cancelled by request"
+        self.store.finish(job_id, status, message, blob, self._timings(run, timings))
+        run.process.join(timeout=5)
+        self._forget(job_id, run)
+
+    def _reap(self, job_id: str, run: Running) -> None:
+        """The process exited without a result: record why."""
+        self._receive(job_id, run)  # a result may still sit in the pipe
+        if job_id not in self.running:
+            return
+        code = run.process.exitcode
+        status, message = run.stop_reason or ("failed", f"the worker process exited with code {code}"
+                                                        " before reporting a result")
+        self.store.finish(job_id, status, message, None, self._timings(run))
+        self._forget(job_id, run)
+
+    def _forget(self, job_id: str, run: Running) -> None:
+        run.conn.close()
+        self.running.pop(job_id, None)
+        with self._lock:
+            self._cancels.discard(job_id)
+
+    def _handle_cancels(self) -> None:
+        with self._lock:
+            cancels, self._cancels = self._cancels, set()
+        for job_id in cancels:
+            run = self.running.get(job_id)
+            if run is None or run.stop_at is not None:
+                continue
+            run.cancel_flag.value = 1
+            run.stop_at = time.monotonic() + self.settings.CANCEL_GRACE_S
+            run.stop_reason = ("cancelled", "cancelled by request")
+
+    def _enforce_limits(self) -> None:
+        now = time.monotonic()
+        limit = self.settings.JOB_TIMEOUT_S
+        for job_id, run in list(self.running.items()):
+            if run.stop_at is None and now - run.started > limit:
+                run.cancel_flag.value = 1
+                run.stop_at = now
+                run.stop_reason = ("failed", f"exceeded CRANKSIM_JOB_TIMEOUT_S = {limit:g} s")
+                # the timeout is recorded now; a result arriving later is discarded by the store
+                self.store.finish(job_id, *run.stop_reason, None, self._timings(run))
+            if run.stop_at is not None and now >= run.stop_at:
+                if run.terminated_at is None:
+                    run.process.terminate()
+                    run.terminated_at = now
+                elif now - run.terminated_at > KILL_AFTER_S:
+                    run.process.kill()
+
+    def _flush_progress(self) -> None:
+        now = time.monotonic()
+        for job_id, run in self.running.items():
+            if run.pending_progress is not None and now - run.last_write >= PROGRESS_WRITE_S:
+                self.store.set_progress(job_id, *run.pending_progress)
+                run.pending_progress = None
+                run.last_write = now
+
+    def _kill(self, run: Running) -> None:
+        run.cancel_flag.value = 1
+        run.process.terminate()
+        run.process.join(timeout=KILL_AFTER_S)
+        if run.process.is_alive():
+            run.process.kill()
+            run.process.join(timeout=KILL_AFTER_S)
+        run.conn.close()
+
+    def _prune(self) -> None:
+        self._last_prune = time.monotonic()
+        deleted = self.store.prune(self.settings.RETENTION_DAYS, self.settings.RETENTION_COUNT)
+        if deleted:
+            log.info("pruned %d old jobs", deleted)

@@ -1,0 +1,231 @@
+"""The durable job store: one SQLite table in WAL mode, results as zlib-compressed JSON.
+
+A job moves ``queued -> running -> succeeded | failed | cancelled``; ``cancelled`` can also follow
+``queued`` directly. Every change goes through this class (one connection, one lock), so the
+claim of a queued job and its cancellation never race. Restart recovery (:meth:`JobStore.recover`):
+a job found ``running`` at start-up was interrupted; it is queued again once (``attempts`` counts
+the starts), and marked failed "interrupted by restart" if it was interrupted before.
+"""
+
+import json
+import sqlite3
+import threading
+import time
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+
+SCHEMA_VERSION = 1  # PRAGMA user_version of the table layout below.
+MAX_ATTEMPTS = 2  # Starts of one job: the first, and one more after an interrupting restart.
+FINAL = ("succeeded", "failed", "cancelled")  # States a job never leaves.
+INTERRUPTED = "interrupted by restart"  # Message of a job interrupted twice.
+REQUEUED = "re-queued after a restart interrupted it"  # Message of a job interrupted once.
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS jobs (
+    seq INTEGER PRIMARY KEY AUTOINCREMENT,
+    id TEXT NOT NULL UNIQUE,
+    model TEXT NOT NULL,
+    spec TEXT NOT NULL,
+    options TEXT NOT NULL,
+    hash TEXT NOT NULL,
+    status TEXT NOT NULL,
+    progress REAL NOT NULL DEFAULT 0,
+    message TEXT NOT NULL DEFAULT '',
+    created_at REAL NOT NULL,
+    started_at REAL,
+    finished_at REAL,
+    timings TEXT NOT NULL DEFAULT '{}',
+    attempts INTEGER NOT NULL DEFAULT 0,
+    worker_pid INTEGER,
+    reused_from TEXT,
+    result BLOB
+);
+CREATE INDEX IF NOT EXISTS jobs_hash ON jobs (hash, status);
+CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, seq);
+"""
+COLUMNS = ("id, model, spec, options, hash, status, progress, message, created_at, started_at, finished_at,"
+           " timings, attempts, worker_pid, reused_from, result IS NOT NULL")
+
+
+@dataclass
+class JobRecord:
+    """One row of the table, without the result blob."""
+
+    id: str
+    model: str
+    spec: str
+    options: str
+    hash: str
+    status: str
+    progress: float
+    message: str
+    created_at: float
+    started_at: float | None
+    finished_at: float | None
+    timings: dict = field(default_factory=dict)
+    attempts: int = 0
+    worker_pid: int | None = None
+    reused_from: str | None = None
+    has_result: bool = False
+
+    @classmethod
+    def from_row(cls, row) -> "JobRecord":
+        values = list(row)
+        values[11] = json.loads(values[11] or "{}")
+        values[15] = bool(values[15])
+        return cls(*values)
+
+    @property
+    def final(self) -> bool:
+        return self.status in FINAL
+
+
+class JobStore:
+    """Jobs in ``path`` (created with its directory if missing)."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._lock = threading.Lock()
+        self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None, timeout=10.0)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        self._db.executescript(SCHEMA)
+        self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+
+    def close(self) -> None:
+        with self._lock:
+            self._db.close()
+
+    def _one(self, sql: str, args=()) -> JobRecord | None:
+        row = self._db.execute(sql, args).fetchone()
+        return JobRecord.from_row(row) if row else None
+
+    # -- creating and reading ------------------------------------------------------------------
+
+    def create(self, model: str, spec: str, options: str, content_hash: str) -> JobRecord:
+        """A new queued job."""
+        job_id = str(uuid.uuid4())
+        with self._lock:
+            self._db.execute(
+                "INSERT INTO jobs (id, model, spec, options, hash, status, created_at) VALUES (?,?,?,?,?,?,?)",
+                (job_id, model, spec, options, content_hash, "queued", time.time()))
+            return self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
+
+    def create_reused(self, model: str, spec: str, options: str, content_hash: str) -> JobRecord | None:
+        """A new job, already succeeded, holding a copy of the newest stored result with this hash; None if none."""
+        job_id = str(uuid.uuid4())
+        now = time.time()
+        with self._lock:
+            row = self._db.execute("SELECT id FROM jobs WHERE hash=? AND status='succeeded' AND result IS NOT NULL"
+                                   " ORDER BY seq DESC LIMIT 1", (content_hash,)).fetchone()
+            if row is None:
+                return None
+            source = row[0]
+            self._db.execute(
+                "INSERT INTO jobs (id, model, spec, options, hash, status, progress, message, created_at,"
+                " started_at, finished_at, timings, reused_from, result)"
+                " SELECT ?, ?, ?, ?, ?, 'succeeded', 1, ?, ?, ?, ?, '{}', ?, result FROM jobs WHERE id=?",
+                (job_id, model, spec, options, content_hash, f"reused the stored result of job {source}",
+                 now, now, now, source, source))
+            return self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
+
+    def get(self, job_id: str) -> JobRecord | None:
+        with self._lock:
+            return self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
+
+    def list(self, limit: int, offset: int) -> tuple[list[JobRecord], int]:
+        """Newest first, and the total number of jobs."""
+        with self._lock:
+            rows = self._db.execute(f"SELECT {COLUMNS} FROM jobs ORDER BY seq DESC LIMIT ? OFFSET ?",
+                                    (limit, offset)).fetchall()
+            count = self._db.execute("SELECT COUNT(*) FROM jobs").fetchone()[0]
+        return [JobRecord.from_row(r) for r in rows], count
+
+    def result(self, job_id: str) -> bytes | None:
+        """The compressed result JSON, or None."""
+        with self._lock:
+            row = self._db.execute("SELECT result FROM jobs WHERE id=?", (job_id,)).fetchone()
+        return row[0] if row else None
+
+    def counts(self) -> dict[str, int]:
+        with self._lock:
+            rows = self._db.execute("SELECT status, COUNT(*) FROM jobs GROUP BY status").fetchall()
+        return dict(rows)
+
+    # -- the dispatcher's side -------------------------------------------------------------------
+
+    def claim_next(self) -> JobRecord | None:
+        """The oldest queued job, now running (its attempts counted), or None."""
+        with self._lock:
+            return self._one(
+                "UPDATE jobs SET status='running', started_at=?, attempts=attempts+1, progress=0, message=''"
+                " WHERE seq=(SELECT seq FROM jobs WHERE status='queued' ORDER BY seq LIMIT 1)"
+                f" RETURNING {COLUMNS}", (time.time(),))
+
+    def set_worker(self, job_id: str, pid: int) -> None:
+        with self._lock:
+            self._db.execute("UPDATE jobs SET worker_pid=? WHERE id=?", (pid, job_id))
+
+    def set_progress(self, job_id: str, progress: float, message: str) -> None:
+        with self._lock:
+            self._db.execute("UPDATE jobs SET progress=?, message=? WHERE id=? AND status='running'",
+                             (min(max(progress, 0.0), 1.0), message, job_id))
+
+    def finish(self, job_id: str, status: str, message: str, result: bytes | None = None,
+               timings: dict | None = None) -> bool:
+        """Record the end of a running job; False if it is no longer running (e.g. cancelled meanwhile)."""
+        with self._lock:
+            cur = self._db.execute(
+                "UPDATE jobs SET status=?, message=?, result=?, timings=?, finished_at=?,"
+                " progress=CASE WHEN ?='succeeded' THEN 1 ELSE progress END WHERE id=? AND status='running'",
+                (status, message, result, json.dumps(timings or {}), time.time(), status, job_id))
+            return cur.rowcount == 1
+
+    def cancel(self, job_id: str) -> tuple[str, JobRecord] | None:
+        """Cancel a queued or running job: ``(previous status, record)``, or None for an unknown id."""
+        with self._lock:
+            before = self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
+            if before is None:
+                return None
+            if not before.final:
+                self._db.execute("UPDATE jobs SET status='cancelled', message='cancelled by request', finished_at=?"
+                                 " WHERE id=?", (time.time(), job_id))
+            return before.status, self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
+
+    def requeue(self, job_id: str, message: str) -> None:
+        """A running job back to the queue without counting its start (the server is stopping)."""
+        with self._lock:
+            self._db.execute("UPDATE jobs SET status='queued', attempts=MAX(attempts-1, 0), started_at=NULL,"
+                             " progress=0, message=?, worker_pid=NULL WHERE id=? AND status='running'",
+                             (message, job_id))
+
+    def recover(self) -> dict[str, int]:
+        """At start-up: jobs left running were interrupted; queue them again once, else fail them."""
+        with self._lock:
+            self._db.execute("BEGIN IMMEDIATE")
+            requeued = self._db.execute(
+                "UPDATE jobs SET status='queued', started_at=NULL, progress=0, worker_pid=NULL, message=?"
+                " WHERE status='running' AND attempts<?", (REQUEUED, MAX_ATTEMPTS)).rowcount
+            failed = self._db.execute(
+                "UPDATE jobs SET status='failed', finished_at=?, message=? WHERE status='running'",
+                (time.time(), INTERRUPTED)).rowcount
+            self._db.execute("COMMIT")
+        return {"requeued": requeued, "failed": failed}
+
+    def prune(self, max_age_days: float, max_count: int) -> int:
+        """Delete finished jobs older than ``max_age_days`` and beyond the newest ``max_count`` (0: no limit)."""
+        deleted = 0
+        with self._lock:
+            if max_age_days > 0:
+                cutoff = time.time() - max_age_days * 86400.0
+                deleted += self._db.execute(
+                    "DELETE FROM jobs WHERE status IN ('succeeded','failed','cancelled') AND finished_at<?",
+                    (cutoff,)).rowcount
+            if max_count > 0:
+                deleted += self._db.execute(
+                    "DELETE FROM jobs WHERE status IN ('succeeded','failed','cancelled') AND seq NOT IN"
+                    " (SELECT seq FROM jobs WHERE status IN ('succeeded','failed','cancelled')"
+                    " ORDER BY seq DESC LIMIT ?)", (max_count,)).rowcount
+        return deleted

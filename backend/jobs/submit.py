@@ -1,0 +1,73 @@
+"""From a ``JobCreate`` body to a stored job: types, ranges, options, limits, content hash."""
+
+import json
+from dataclasses import dataclass
+from datetime import UTC, datetime
+
+from backend.core.errors import ApiError, spec_error
+from backend.jobs.hashing import canonical_json, content_hash, normalised_options
+from backend.jobs.limits import check_steps
+from backend.jobs.store import JobRecord, JobStore
+from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
+from engines.description import from_dict, to_dict
+from engines.errors import SpecError
+from engines.models import available_models, model_options
+
+
+@dataclass(frozen=True)
+class Prepared:
+    model: str
+    spec: str  # canonical JSON of the normalised description
+    options: str  # JSON of the options as sent
+    hash: str
+
+
+def prepare(body: JobCreate, max_steps: int) -> Prepared:
+    """Check a request; ApiError 422 naming the field (``model``, ``spec.<path>``, ``options.<key>``)."""
+    models = available_models()
+    if body.model not in models:
+        message = f"must be one of {', '.join(models)}, got {body.model!r}"
+        raise ApiError(422, f"model: {message}", [{"path": "model", "message": message}])
+    try:
+        spec = from_dict(body.spec.engine_dict())
+    except SpecError as err:
+        raise spec_error(err, "spec") from None
+    try:
+        parsed = model_options(body.model, body.options)
+    except SpecError as err:
+        raise spec_error(err) from None
+    except (TypeError, ValueError, KeyError) as err:
+        raise ApiError(422, f"options: {err}", [{"path": "options", "message": str(err)}]) from None
+    too_many = check_steps(spec, parsed, max_steps)
+    if too_many is not None:
+        path, message = too_many
+        raise ApiError(422, f"{path}: {message}", [{"path": path, "message": message}])
+    spec_dict = to_dict(spec)
+    try:
+        options_norm = normalised_options(parsed, body.options)
+        digest = content_hash(body.model, spec_dict, options_norm)
+    except (TypeError, ValueError):
+        digest = content_hash(body.model, spec_dict, body.options)
+    return Prepared(body.model, canonical_json(spec_dict), json.dumps(body.options, allow_nan=False), digest)
+
+
+def submit(store: JobStore, prepared: Prepared) -> JobRecord:
+    """A job reusing a stored result with the same content hash, or a new queued job."""
+    args = (prepared.model, prepared.spec, prepared.options, prepared.hash)
+    return store.create_reused(*args) or store.create(*args)
+
+
+def links(job_id: str) -> JobLinks:
+    return JobLinks(self=f"/api/jobs/{job_id}", result=f"/api/jobs/{job_id}/result")
+
+
+def _time(t: float | None) -> datetime | None:
+    return None if t is None else datetime.fromtimestamp(t, tz=UTC)
+
+
+def public(job: JobRecord) -> JobPublic:
+    return JobPublic(
+        id=job.id, model=job.model, status=job.status, progress=min(max(job.progress, 0.0), 1.0),
+        message=job.message, created_at=_time(job.created_at), started_at=_time(job.started_at),
+        finished_at=_time(job.finished_at), timings=job.timings, reused_from=job.reused_from,
+        worker_pid=job.worker_pid, links=links(job.id))

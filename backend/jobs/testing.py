@@ -1,0 +1,49 @@
+"""TEST ONLY: a slow model for cancellation, timeout and restart tests.
+
+Registered into ``engines.models.MODELS`` as ``test-sleep`` only when ``CRANKSIM_TEST_MODELS`` is
+true (in the server and in each worker process). It sleeps in small steps and calls the progress
+callback between them; ``ignore_cancel`` makes it ignore cancellation so that the process
+termination backstop is exercised.
+"""
+
+import time
+from dataclasses import dataclass
+
+from engines import checks
+from engines.models import MODELS, ModelEntry
+from engines.results import ModelResult
+
+NAME = "test-sleep"  # Model name of the test model.
+
+
+@dataclass(frozen=True)
+class SleepOptions:
+    duration_s: float = 5.0
+    step_s: float = 0.02
+    ignore_cancel: bool = False
+    steps_per_rev: int = 0
+    revolutions: float = 0.0
+
+    def __post_init__(self):
+        checks.number("duration_s", self.duration_s, 0, 3600)
+        checks.number("step_s", self.step_s, 0.001, 10)
+        checks.boolean("ignore_cancel", self.ignore_cancel)
+        checks.number("steps_per_rev", self.steps_per_rev, 0, 1e12)
+        checks.number("revolutions", self.revolutions, 0, 1e12)
+
+
+def run_sleep(spec, options: SleepOptions | None = None, progress=None) -> ModelResult:
+    options = options or SleepOptions()
+    start = time.monotonic()
+    while (elapsed := time.monotonic() - start) < options.duration_s:
+        if progress is not None and not progress(elapsed / options.duration_s, f"slept {elapsed:.2f} s"):
+            if not options.ignore_cancel:
+                return ModelResult(model=NAME, spec=spec, status="cancelled", message="cancelled by request")
+        time.sleep(options.step_s)
+    return ModelResult(model=NAME, spec=spec, scalars={"slept_s": time.monotonic() - start},
+                       series={"shaft_deg": [0.0, 1.0], "torque_nm": [0.0, 0.0]})
+
+
+def register() -> None:
+    MODELS[NAME] = ModelEntry("backend.jobs.testing", "SleepOptions", "run_sleep",
+                              "TEST ONLY: sleeps in small steps, calling the progress callback")

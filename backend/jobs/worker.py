@@ -1,0 +1,89 @@
+"""What runs inside a worker process: one job, then the process exits.
+
+The forkserver imports this module once (with numpy, the engines and every available model), so
+starting a job costs a fork, not an interpreter start. Messages to the dispatcher over a pipe:
+``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
+compressed_result_or_None, timings)``. The progress callback returns False (cooperative
+cancellation) once the dispatcher raises the shared cancel flag or the server process is gone.
+"""
+
+import json
+import math
+import os
+import sys
+import time
+import traceback
+import zlib
+
+from engines.description import from_dict
+from engines.errors import SpecError
+from engines.models import available_models, run_model
+
+PROGRESS_INTERVAL_S = 0.1  # Shortest time between two progress messages.
+MESSAGE_CHARS = 500  # Longest progress or failure message kept.
+ZLIB_LEVEL = 6  # Compression level of stored results.
+
+available_models()  # Import every model module now, in the forkserver, not in each job.
+
+
+def _finite(value):
+    """``value`` with non-finite floats replaced by None (a failed run may carry partial NaN data)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+def encode_result(result: dict) -> bytes:
+    """Compressed JSON of a result dict; never NaN in the text."""
+    try:
+        text = json.dumps(result, allow_nan=False, separators=(",", ":"))
+    except ValueError:
+        text = json.dumps(_finite(result), allow_nan=False, separators=(",", ":"))
+    return zlib.compress(text.encode(), ZLIB_LEVEL)
+
+
+def run_job(conn, cancel_flag, task: dict) -> None:
+    """Run ``task`` (``model``, ``spec``, ``options``, ``test_models``) and report over ``conn``."""
+    t0 = time.perf_counter()
+    conn.send(("started", os.getpid()))
+    parent = os.getppid()
+    if task.get("test_models"):
+        from backend.jobs.testing import register
+
+        register()
+    last = [0.0]
+
+    def progress(fraction: float, message: str = "") -> bool:
+        if cancel_flag.value or os.getppid() != parent:
+            return False
+        now = time.monotonic()
+        if now - last[0] >= PROGRESS_INTERVAL_S:
+            last[0] = now
+            try:
+                f = float(fraction)
+                conn.send(("progress", f if math.isfinite(f) else 0.0, str(message)[:MESSAGE_CHARS]))
+            except (OSError, TypeError, ValueError):
+                return not cancel_flag.value
+        return True
+
+    blob = None
+    try:
+        spec = from_dict(task["spec"])
+        result = run_model(task["model"], spec, task["options"], progress).to_dict()
+        status, message = result["status"], result["message"]
+        t1 = time.perf_counter()
+        blob = encode_result(result)
+    except SpecError as err:
+        status, message, t1 = "failed", str(err), time.perf_counter()
+    except Exception as err:  # a model bug must not take the server down: the job fails with the reason
+        traceback.print_exc(file=sys.stderr)
+        status, message, t1 = "failed", f"internal error in the model: {type(err).__name__}: {err}", time.perf_counter()
+    t2 = time.perf_counter()
+    if cancel_flag.value and status == "cancelled":
+        message = message or "cancelled by request"
+    conn.send(("done", status, str(message)[:MESSAGE_CHARS], blob, {"run_s": t1 - t0, "encode_s": t2 - t1}))
+    conn.close()

@@ -1,0 +1,45 @@
+"""Answers of the small routes: health, presets, models, validation."""
+
+from pydantic import BaseModel, JsonValue
+
+from backend.schemas.description import CranktrainIn
+
+
+class HealthPublic(BaseModel):
+    status: str
+    version: str
+
+
+class PresetPublic(BaseModel):
+    name: str
+    description: str
+
+
+class ModelPublic(BaseModel):
+    name: str
+    description: str
+    options: dict[str, JsonValue]
+
+
+class MeanGasMoment(BaseModel):
+    per_cylinder: list[float]
+    total: float
+
+
+class Derived(BaseModel):
+    """Quantities derived from a description; the optional ones appear when their engine module exists."""
+
+    rod_ratio: float
+    displacement_m3: float
+    stroke_m: float
+    oscillating_mass_kg: float
+    mean_gas_moment_nm: MeanGasMoment
+    load_moment_nm: float
+    critical_speed_rpm: float | None = None
+    frahme_inertias_kgm2: list[float] | None = None
+    natural_frequencies_hz: list[float] | None = None
+
+
+class ValidatePublic(BaseModel):
+    spec: CranktrainIn
+    derived: Derived
