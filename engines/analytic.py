@@ -256,7 +256,11 @@ def solve_rigid(spec: Cranktrain, options: AnalyticOptions | None = None) -> Rig
     """The periodic speed of the rigid shaft on the fine grid, or a failed result saying why there is none."""
     options = options or AnalyticOptions()
     points, _ = fine_points(spec, options.step_deg)
-    grid = shaft_grid(spec, options.start_deg, points)
+    return solve_on_grid(spec, shaft_grid(spec, options.start_deg, points))
+
+
+def solve_on_grid(spec: Cranktrain, grid: ShaftGrid) -> RigidSolution | ModelResult:
+    """:func:`solve_rigid` on a given fine grid of ``spec`` (e.g. one whose inertia was changed)."""
     load = spec.load
     if load.kind == "damping" and load.coefficient_nms_per_rad > 0.0:
         return _solve_damping(spec, grid, load.coefficient_nms_per_rad)
@@ -277,6 +281,36 @@ def _extreme(values: np.ndarray, step: float, largest: bool) -> float:
     return max(value, float(values[i])) if largest else min(value, float(values[i]))
 
 
+@dataclass(frozen=True)
+class SpeedSummary:
+    """Time and speed statistics of a periodic solution (``time_s`` on the fine grid)."""
+
+    time_s: np.ndarray
+    cycle_time_s: float
+    omega_mean_rad_s: float  # time mean: cycle angle / cycle time
+    omega_min_rad_s: float
+    omega_max_rad_s: float
+
+    @property
+    def cyclic_irregularity(self) -> float:
+        """Eq. 67: (w_max - w_min) / w_mean."""
+        return (self.omega_max_rad_s - self.omega_min_rad_s) / self.omega_mean_rad_s
+
+
+def speed_summary(solution: RigidSolution) -> SpeedSummary:
+    """Time along the cycle (spectral integral of 1 / w), mean speed and the extrema (refined between points)."""
+    grid, omega = solution.grid, solution.omega
+    periodic_time, inverse_mean = periodic_cumulative_integral(1.0 / omega, grid.cycle_rad)
+    cycle_time = inverse_mean * grid.cycle_rad
+    return SpeedSummary(
+        time_s=inverse_mean * (grid.phi_rad - grid.phi0_rad) + periodic_time,
+        cycle_time_s=cycle_time,
+        omega_mean_rad_s=grid.cycle_rad / cycle_time,
+        omega_min_rad_s=_extreme(omega, grid.step_rad, False),
+        omega_max_rad_s=_extreme(omega, grid.step_rad, True),
+    )
+
+
 def dynamic_result(spec: Cranktrain, solution: RigidSolution, options: AnalyticOptions) -> ModelResult:
     """Series and scalars of a periodic rigid-shaft solution on the reported grid."""
     grid, omega = solution.grid, solution.omega
@@ -285,12 +319,9 @@ def dynamic_result(spec: Cranktrain, solution: RigidSolution, options: AnalyticO
     alpha_check = omega * periodic_derivative(omega, grid.cycle_rad)
     scale = max(float(np.max(np.abs(alpha))), 1e-300)
     consistency = float(np.max(np.abs(alpha - alpha_check))) / scale
-    periodic_time, inverse_mean = periodic_cumulative_integral(1.0 / omega, grid.cycle_rad)
-    time = inverse_mean * (grid.phi_rad - grid.phi0_rad) + periodic_time
-    cycle_time = inverse_mean * grid.cycle_rad
-    w_mean = grid.cycle_rad / cycle_time
-    w_max = _extreme(omega, grid.step_rad, True)
-    w_min = _extreme(omega, grid.step_rad, False)
+    summary = speed_summary(solution)
+    time, cycle_time = summary.time_s, summary.cycle_time_s
+    w_mean, w_min, w_max = summary.omega_mean_rad_s, summary.omega_min_rad_s, summary.omega_max_rad_s
 
     shaft_deg = options.start_deg + shaft_grid_deg(spec, options.step_deg)
     pick = slice(None, None, refine)
