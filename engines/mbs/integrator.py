@@ -1,0 +1,287 @@
+"""``simulate``: the front end of the multibody integrators, and their contract.
+
+Methods (``path``):
+
+=============  ==============================================================================
+``numpy``      ``generalized_alpha.py``: Python loop, scipy LU, every element and user function,
+               fixed or adaptive step, progress callback after every step
+``compiled``   ``compiled.py``: the same scheme inside one numba loop (fixed step; no Python
+               user functions); progress callback between chunks of steps
+``auto``       ``compiled`` when numba is installed, the step is fixed and the model has no
+               user functions; otherwise ``numpy``. ``result.path`` and ``result.path_note`` say
+               which ran and why.
+=============  ==============================================================================
+
+Contract
+--------
+1. Input: a ``MultibodySystem`` (assembled here) or an ``Assembly``, the end time ``t_end`` [s]
+   and the step ``step`` [s] (the initial step in adaptive mode). The initial state comes from
+   the bodies' initial pose and velocity, projected onto the position and velocity constraints;
+   the initial accelerations and multipliers solve the index-1 system (consistent start).
+2. Fixed step (default): ``ceil((t_end - t_start) / step)`` equal steps ending exactly at
+   ``t_end``. Adaptive (``adaptive=True``, numpy path): steps are accepted when the local error
+   estimate (``GeneralizedAlphaStepper.error_estimate``) is <= 1 and resized by
+   ``SAFETY * err^(-1/3)`` within ``[MIN_FACTOR, MAX_FACTOR]``.
+3. Every step solves the index-3 generalized-alpha equations (Arnold & Bruls 2007,
+   Chung-Hulbert parameters from ``rho_inf``) by modified Newton to
+   ``max|dq| <= newton_atol + newton_rtol * max|q_{n+1} - q_n|``.
+4. Output: a ``SimulationResult`` with one row per accepted step plus the initial row
+   (``store_every`` keeps every k-th step): ``t, q, v, a (= q''), lam``, joint reactions,
+   ``stats``, ``status``, ``message``, ``path``.
+5. Failure is a state, not an exception: a step that does not converge with a fresh iteration
+   matrix (fixed step), or whose size falls below ``min_step`` (adaptive), ends the run with
+   ``status='failed'`` and a message naming the time and the reason; the rows computed up to
+   there are kept. A singular initial system fails the same way at ``t_start``.
+6. ``progress(t, fraction) -> bool | None`` is called during the run; returning ``False``
+   stops it with ``status='cancelled'`` (rows up to there kept).
+7. Exceptions only for caller misuse: ``ValueError`` naming the argument.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .constants import (
+    CODE_MESSAGES,
+    CODE_SUCCESS,
+    PATH_COMPILED,
+    PATH_NUMPY,
+    PATHS,
+    STATUS_CANCELLED,
+    STATUS_FAILED,
+    STATUS_SUCCESS,
+)
+from .generalized_alpha import GeneralizedAlphaStepper, SingularSystemError, consistent_initial_state
+from .results import SimulationResult, SolverStatistics
+from .system import Assembly, MultibodySystem
+
+SAFETY = 0.9  # Safety factor of the adaptive step-size controller.
+MIN_FACTOR = 0.2  # Smallest ratio of new to old step size.
+MAX_FACTOR = 2.0  # Largest ratio of new to old step size (generalized-alpha dislikes big jumps).
+PROGRESS_CHUNK = 2000  # Steps between progress callbacks on the compiled path.
+TIME_EPS = 1e-12  # Relative slack when comparing times.
+
+
+def _check_positive(name, value):
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    return value
+
+
+def numba_available() -> bool:
+    """True if the compiled path can run."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def choose_path(assembly, path, adaptive):
+    """Return ``(path, note)`` for the requested ``path``; ValueError if it cannot run."""
+    if path not in PATHS:
+        raise ValueError(f"path must be one of {PATHS}, got {path!r}")
+    reasons = []
+    if not numba_available():
+        reasons.append("numba is not installed")
+    if adaptive:
+        reasons.append("adaptive step runs on the numpy path")
+    if assembly.has_user_functions:
+        reasons.append("user-function forces are evaluated in Python")
+    if path == PATH_COMPILED and reasons:
+        raise ValueError(f"path='compiled' cannot run: {'; '.join(reasons)}")
+    if path == PATH_NUMPY:
+        return PATH_NUMPY, "requested"
+    if reasons:
+        return PATH_NUMPY, "; ".join(reasons)
+    if path == PATH_COMPILED:
+        return PATH_COMPILED, "requested"
+    return PATH_COMPILED, "numba available, fixed step, no user functions"
+
+
+def simulate(
+    system,
+    t_end: float,
+    step: float,
+    *,
+    rho_inf: float = 0.9,
+    t_start: float = 0.0,
+    adaptive: bool = False,
+    newton_atol: float = 1e-12,
+    newton_rtol: float = 1e-10,
+    error_atol: float = 1e-6,
+    error_rtol: float = 1e-4,
+    min_step: float | None = None,
+    max_step: float | None = None,
+    reuse_jacobian: bool = True,
+    project_velocities: bool = False,
+    store_every: int = 1,
+    path: str = "auto",
+    progress=None,
+) -> SimulationResult:
+    """Integrate a planar multibody system with generalized-alpha (see the module contract).
+
+    Parameters
+    ----------
+    system : MultibodySystem or Assembly
+    t_end : float
+        End time [s], > t_start.
+    step : float
+        Step size [s] (initial step size if ``adaptive``).
+    rho_inf : float
+        Spectral radius at infinite frequency, 0..1 (1: no numerical damping).
+    t_start : float
+        Start time [s].
+    adaptive : bool
+        Adaptive step size with the local error estimate (numpy path).
+    newton_atol, newton_rtol : float
+        Newton tolerance on the position increment [m or rad].
+    error_atol, error_rtol : float
+        Adaptive mode: tolerance of the local position error.
+    min_step, max_step : float, optional
+        Adaptive mode: bounds of the step size (default ``1e-6 * step`` and ``t_end - t_start``).
+    reuse_jacobian : bool
+        Modified Newton: keep the factorized iteration matrix while it converges well.
+    project_velocities : bool
+        Project velocities onto the velocity constraints after each step (stabilized index 3).
+    store_every : int
+        Keep every k-th step in the result (the last step is always kept).
+    path : {'auto', 'numpy', 'compiled'}
+    progress : callable, optional
+        ``progress(t, fraction)``; returning False cancels.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    if isinstance(system, MultibodySystem):
+        assembly = system.assemble()
+    elif isinstance(system, Assembly):
+        assembly = system
+    else:
+        raise ValueError(f"system must be a MultibodySystem or an Assembly, got {type(system).__name__}")
+    t_start = float(t_start)
+    if not math.isfinite(t_start):
+        raise ValueError(f"t_start must be finite, got {t_start!r}")
+    t_end = float(t_end)
+    if not (math.isfinite(t_end) and t_end > t_start):
+        raise ValueError(f"t_end must be finite and > t_start, got {t_end!r}")
+    step = _check_positive("step", step)
+    if not 0.0 <= float(rho_inf) <= 1.0:
+        raise ValueError(f"rho_inf must be in [0, 1], got {rho_inf!r}")
+    for name, value in (("newton_atol", newton_atol), ("error_atol", error_atol)):
+        _check_positive(name, value)
+    for name, value in (("newton_rtol", newton_rtol), ("error_rtol", error_rtol)):
+        if not (math.isfinite(float(value)) and float(value) >= 0.0):
+            raise ValueError(f"{name} must be >= 0, got {value!r}")
+    if not (isinstance(store_every, int | np.integer) and store_every >= 1):
+        raise ValueError(f"store_every must be an integer >= 1, got {store_every!r}")
+    if progress is not None and not callable(progress):
+        raise ValueError("progress must be callable progress(t, fraction) or None")
+    min_step = 1e-6 * step if min_step is None else _check_positive("min_step", min_step)
+    max_step = (t_end - t_start) if max_step is None else _check_positive("max_step", max_step)
+    run_path, note = choose_path(assembly, path, adaptive)
+
+    try:
+        state0 = consistent_initial_state(assembly, t_start)
+    except SingularSystemError:
+        return _failed_at_start(assembly, t_start, "initial index-1 system is singular", run_path, note)
+    except ValueError as exc:
+        return _failed_at_start(assembly, t_start, str(exc), run_path, note)
+
+    if run_path == PATH_COMPILED:
+        from .compiled import run_compiled
+
+        return run_compiled(
+            assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
+            store_every, progress, note, project_velocities,
+        )
+    return _run_numpy(
+        assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,
+        error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
+        project_velocities,
+    )
+
+
+def _failed_at_start(assembly, t0, reason, path, note):
+    n, m = assembly.n, assembly.m
+    row = np.full((1, n), np.nan)
+    return SimulationResult(
+        t=np.array([t0]), q=assembly.q0[None, :].copy(), v=assembly.v0[None, :].copy(), a=row,
+        lam=np.full((1, m), np.nan), status=STATUS_FAILED, message=f"failed at t = {t0:.9g} s: {reason}",
+        path=path, path_note=note, assembly=assembly,
+    )
+
+
+def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol, err_atol, err_rtol,
+               min_step, max_step, reuse, store_every, progress, note, project):
+    span = t_end - t0
+    if adaptive:
+        h = min(step, max_step)
+    else:
+        nsteps = max(1, math.ceil(span / step * (1.0 - TIME_EPS)))
+        h = span / nsteps
+    stepper = GeneralizedAlphaStepper(
+        assembly, t0, state0, rho_inf, atol, rtol, reuse, h0=h, project_velocities=project
+    )
+    rows = [(t0, stepper.q, stepper.v, stepper.qdd, stepper.lam)]
+    status, message, rejected, steps = STATUS_SUCCESS, "", 0, 0
+    while stepper.t < t_end - TIME_EPS * span:
+        h_try = min(h, t_end - stepper.t) if adaptive else h
+        try:
+            ok, new, reason = stepper.attempt(h_try)
+        except SingularSystemError:
+            ok, new, reason = False, None, "iteration matrix is singular"
+        if ok and adaptive:
+            err = stepper.error_estimate(new, h_try, err_atol, err_rtol)
+            factor = MAX_FACTOR if err == 0.0 else SAFETY * err ** (-1.0 / 3.0)
+            factor = min(MAX_FACTOR, max(MIN_FACTOR, factor))
+            if err > 1.0:
+                ok, reason = False, f"local error estimate {err:.3g} > 1"
+            h = min(max_step, h_try * factor)
+        if not ok:
+            if adaptive and h_try * MIN_FACTOR >= min_step:
+                rejected += 1
+                h = max(min_step, h_try * (MIN_FACTOR if new is None else min(factor, 0.5)))
+                stepper.refresh = True
+                continue
+            status = STATUS_FAILED
+            message = (
+                f"failed at t = {stepper.t + h_try:.9g} s "
+                f"(step from {stepper.t:.9g} s, h = {h_try:.3g} s): {reason}"
+            )
+            break
+        stepper.accept(new)
+        steps += 1
+        if steps % store_every == 0 or stepper.t >= t_end - TIME_EPS * span:
+            rows.append((stepper.t, stepper.q, stepper.v, stepper.qdd, stepper.lam))
+        if progress is not None and progress(stepper.t, (stepper.t - t0) / span) is False:
+            status, message = STATUS_CANCELLED, f"cancelled by the progress callback at t = {stepper.t:.9g} s"
+            if rows[-1][0] != stepper.t:
+                rows.append((stepper.t, stepper.q, stepper.v, stepper.qdd, stepper.lam))
+            break
+    if status == STATUS_SUCCESS:
+        message = f"reached t_end = {t_end:.9g} s in {steps} steps"
+    stats = SolverStatistics(steps, stepper.newton_iterations, stepper.factorizations, rejected)
+    t, q, v, a, lam = (np.array([r[k] for r in rows]) for k in range(5))
+    return SimulationResult(
+        t=t, q=q, v=v, a=a, lam=lam.reshape(len(rows), -1), status=status, message=message, stats=stats,
+        path=PATH_NUMPY, path_note=note, assembly=assembly,
+    )
+
+
+def _compiled_result(assembly, arrays, code, steps_done, t_fail, stats, note, cancelled_at=None):
+    t, q, v, a, lam = arrays
+    if cancelled_at is not None:
+        status, message = STATUS_CANCELLED, f"cancelled by the progress callback at t = {cancelled_at:.9g} s"
+    elif code == CODE_SUCCESS:
+        status, message = STATUS_SUCCESS, f"reached t_end = {t[-1]:.9g} s in {steps_done} steps"
+    else:
+        status, message = STATUS_FAILED, f"failed at t = {t_fail:.9g} s: {CODE_MESSAGES[code]}"
+    return SimulationResult(
+        t=t, q=q, v=v, a=a, lam=lam, status=status, message=message, stats=stats,
+        path=PATH_COMPILED, path_note=note, assembly=assembly,
+    )

@@ -1,0 +1,237 @@
+"""Element equations: residuals and their analytic first and second derivatives.
+
+Every element acts on the local coordinate vector ``qe = (x_i, y_i, theta_i, x_j, y_j,
+theta_j)`` of its two bodies (a ground side is the zero pose and its columns are dropped by
+the assembly). The functions are plain Python on scalars and small arrays, so the same source
+runs interpreted (the numpy path) and compiled by numba inside the fast loop
+(``register_jitable``; without numba they are ordinary functions).
+
+Notation: ``A(theta)`` rotation matrix, ``s`` a body point, ``A s`` its offset from the centre
+of mass, ``B s = dA/dtheta s`` (= ``A s`` turned by +90 degrees), ``d = P_j - P_i`` and
+``D = dd/dqe`` (2 x 6).
+
+Constraint kernel outputs for an element with m equations (caller zeroes them):
+``g (m,)`` residual, ``G (m, 6)`` Jacobian dg/dqe, ``H (m, 6, 6)`` Hessians d2g_k/dqe2,
+``gt (m,)`` partial time derivative dg/dt. Force kernel outputs (caller zeroes them):
+``Q (6,)`` generalized applied force, ``dQdq (6, 6)``, ``dQdv (6, 6)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .constants import (
+    C_ANGULAR_VELOCITY,
+    C_DISTANCE,
+    C_FIXED,
+    C_PRISMATIC,
+    C_REVOLUTE,
+    F_DIRECTION_FORCE,
+    F_LINE_FORCE,
+    F_MOMENT,
+    F_ROTATIONAL_SPRING_DAMPER,
+    F_TRANSLATIONAL_SPRING_DAMPER,
+    LAW_SPEED,
+    LAW_USER,
+)
+
+try:  # numba is optional: the kernels are plain functions without it.
+    from numba.extending import register_jitable
+except ImportError:  # pragma: no cover - exercised only without numba
+
+    def register_jitable(function):
+        return function
+
+
+@register_jitable
+def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
+    """Evaluate one constraint element (see the module docstring for the outputs)."""
+    ci = math.cos(qe[2])
+    si = math.sin(qe[2])
+    cj = math.cos(qe[5])
+    sj = math.sin(qe[5])
+    if ctype == C_ANGULAR_VELOCITY:
+        g[0] = qe[2] - qe[5] - p[0] * t - p[1]
+        G[0, 2] = 1.0
+        G[0, 5] = -1.0
+        gt[0] = -p[0]
+        return
+    asix = ci * p[0] - si * p[1]
+    asiy = si * p[0] + ci * p[1]
+    asjx = cj * p[2] - sj * p[3]
+    asjy = sj * p[2] + cj * p[3]
+    bsix = -asiy
+    bsiy = asix
+    bsjx = -asjy
+    bsjy = asjx
+    dx = qe[3] + asjx - qe[0] - asix
+    dy = qe[4] + asjy - qe[1] - asiy
+    if ctype == C_REVOLUTE or ctype == C_FIXED:
+        g[0] = -dx
+        g[1] = -dy
+        G[0, 0] = 1.0
+        G[0, 2] = bsix
+        G[0, 3] = -1.0
+        G[0, 5] = -bsjx
+        G[1, 1] = 1.0
+        G[1, 2] = bsiy
+        G[1, 4] = -1.0
+        G[1, 5] = -bsjy
+        H[0, 2, 2] = -asix
+        H[0, 5, 5] = asjx
+        H[1, 2, 2] = -asiy
+        H[1, 5, 5] = asjy
+        if ctype == C_FIXED:
+            g[2] = qe[5] - qe[2] - p[4]
+            G[2, 2] = -1.0
+            G[2, 5] = 1.0
+        return
+    if ctype == C_PRISMATIC:
+        g[0] = qe[5] - qe[2] - p[7]
+        G[0, 2] = -1.0
+        G[0, 5] = 1.0
+        ngx = ci * p[4] - si * p[5]
+        ngy = si * p[4] + ci * p[5]
+        bnx = -ngy
+        bny = ngx
+        g[1] = ngx * dx + ngy * dy - p[6]
+        G[1, 0] = -ngx
+        G[1, 1] = -ngy
+        G[1, 2] = bnx * dx + bny * dy - (ngx * bsix + ngy * bsiy)
+        G[1, 3] = ngx
+        G[1, 4] = ngy
+        G[1, 5] = ngx * bsjx + ngy * bsjy
+        H[1, 2, 2] = -(ngx * dx + ngy * dy) - (bnx * bsix + bny * bsiy)
+        H[1, 2, 0] = -bnx
+        H[1, 0, 2] = -bnx
+        H[1, 2, 1] = -bny
+        H[1, 1, 2] = -bny
+        H[1, 2, 3] = bnx
+        H[1, 3, 2] = bnx
+        H[1, 2, 4] = bny
+        H[1, 4, 2] = bny
+        h25 = bnx * bsjx + bny * bsjy
+        H[1, 2, 5] = h25
+        H[1, 5, 2] = h25
+        H[1, 5, 5] = -(ngx * asjx + ngy * asjy)
+        return
+    if ctype == C_DISTANCE:
+        length = p[4]
+        g[0] = 0.5 * (dx * dx + dy * dy - length * length) / length
+        # D columns (dd/dqe): (-1,0), (0,-1), -Bsi, (1,0), (0,1), Bsj
+        d0x, d0y = -1.0, 0.0
+        d1x, d1y = 0.0, -1.0
+        d2x, d2y = -bsix, -bsiy
+        d3x, d3y = 1.0, 0.0
+        d4x, d4y = 0.0, 1.0
+        d5x, d5y = bsjx, bsjy
+        colx = (d0x, d1x, d2x, d3x, d4x, d5x)
+        coly = (d0y, d1y, d2y, d3y, d4y, d5y)
+        for a in range(6):
+            G[0, a] = (dx * colx[a] + dy * coly[a]) / length
+            for b in range(6):
+                H[0, a, b] = (colx[a] * colx[b] + coly[a] * coly[b]) / length
+        H[0, 2, 2] += (dx * asix + dy * asiy) / length
+        H[0, 5, 5] -= (dx * asjx + dy * asjy) / length
+        return
+
+
+@register_jitable
+def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv):
+    """Evaluate one force element; ``ext`` is the user-function value for ``LAW_USER``."""
+    if ftype == F_MOMENT:
+        if law == LAW_USER:
+            Q[2] = ext
+        elif law == LAW_SPEED:
+            Q[2] = p[0] - p[1] * ve[2]
+            dQdv[2, 2] = -p[1]
+        else:
+            Q[2] = p[0]
+        return
+    if ftype == F_ROTATIONAL_SPRING_DAMPER:
+        k = p[0]
+        c = p[1]
+        moment = k * (qe[5] - qe[2] - p[2]) + c * (ve[5] - ve[2])
+        Q[2] = moment
+        Q[5] = -moment
+        dQdq[2, 2] = -k
+        dQdq[2, 5] = k
+        dQdq[5, 2] = k
+        dQdq[5, 5] = -k
+        dQdv[2, 2] = -c
+        dQdv[2, 5] = c
+        dQdv[5, 2] = c
+        dQdv[5, 5] = -c
+        return
+    ci = math.cos(qe[2])
+    si = math.sin(qe[2])
+    cj = math.cos(qe[5])
+    sj = math.sin(qe[5])
+    asix = ci * p[0] - si * p[1]
+    asiy = si * p[0] + ci * p[1]
+    asjx = cj * p[2] - sj * p[3]
+    asjy = sj * p[2] + cj * p[3]
+    bsix = -asiy
+    bsiy = asix
+    bsjx = -asjy
+    bsjy = asjx
+    dx = qe[3] + asjx - qe[0] - asix
+    dy = qe[4] + asjy - qe[1] - asiy
+    colx = (-1.0, 0.0, -bsix, 1.0, 0.0, bsjx)
+    coly = (0.0, -1.0, -bsiy, 0.0, 1.0, bsjy)
+    if ftype == F_DIRECTION_FORCE:
+        ex = ci * p[4] - si * p[5]
+        ey = si * p[4] + ci * p[5]
+        force = ext if law == LAW_USER else p[6]
+        for a in range(6):
+            Q[a] = force * (colx[a] * ex + coly[a] * ey)
+            # de/dtheta_i = B e = (-ey, ex)
+            dQdq[a, 2] += force * (-colx[a] * ey + coly[a] * ex)
+        dQdq[2, 2] += force * (ex * asix + ey * asiy)
+        dQdq[5, 5] -= force * (ex * asjx + ey * asjy)
+        return
+    length = math.sqrt(dx * dx + dy * dy)
+    ex = dx / length
+    ey = dy / length
+    # projector (I - e e^T) / L
+    pxx = (1.0 - ex * ex) / length
+    pxy = -ex * ey / length
+    pyy = (1.0 - ey * ey) / length
+    if ftype == F_LINE_FORCE:
+        force = ext if law == LAW_USER else p[4]
+        for a in range(6):
+            Q[a] = force * (colx[a] * ex + coly[a] * ey)
+            for b in range(6):
+                dQdq[a, b] = force * (
+                    colx[a] * (pxx * colx[b] + pxy * coly[b]) + coly[a] * (pxy * colx[b] + pyy * coly[b])
+                )
+        dQdq[2, 2] += force * (ex * asix + ey * asiy)
+        dQdq[5, 5] -= force * (ex * asjx + ey * asjy)
+        return
+    if ftype == F_TRANSLATIONAL_SPRING_DAMPER:
+        k = p[4]
+        c = p[5]
+        ddx = 0.0
+        ddy = 0.0
+        for a in range(6):
+            ddx += colx[a] * ve[a]
+            ddy += coly[a] * ve[a]
+        ldot = ex * ddx + ey * ddy
+        tension = k * (length - p[6]) + c * ldot
+        # dLdot/dq = dd^T (I - e e^T) D / L + e^T d(D v)/dq
+        dldot = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        for b in range(6):
+            dldot[b] = ddx * (pxx * colx[b] + pxy * coly[b]) + ddy * (pxy * colx[b] + pyy * coly[b])
+        dldot[2] += (ex * asix + ey * asiy) * ve[2]
+        dldot[5] -= (ex * asjx + ey * asjy) * ve[5]
+        dl = [colx[b] * ex + coly[b] * ey for b in range(6)]
+        for a in range(6):
+            Q[a] = -tension * dl[a]
+            for b in range(6):
+                dQdq[a, b] = -tension * (
+                    colx[a] * (pxx * colx[b] + pxy * coly[b]) + coly[a] * (pxy * colx[b] + pyy * coly[b])
+                ) - dl[a] * (k * dl[b] + c * dldot[b])
+                dQdv[a, b] = -c * dl[a] * dl[b]
+        dQdq[2, 2] -= tension * (ex * asix + ey * asiy)
+        dQdq[5, 5] += tension * (ex * asjx + ey * asjy)
+        return

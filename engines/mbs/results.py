@@ -1,0 +1,188 @@
+"""Results of a simulation: arrays over time, joint reactions, solver statistics, status.
+
+Reaction sign convention: ``JointReaction`` is the force ``(Fx, Fy)`` [N] and moment ``M`` [Nm]
+that the joint exerts ON BODY I, reduced to the joint point on body i (``point_i``). Body j
+receives the opposite force (and, for joints whose points can separate, the moment
+transferred to its own point). For a body fixed to ground with ``FixedJoint(body_i=block,
+body_j=GROUND)`` the free force the block hands to its mounting is ``(-Fx, -Fy)`` and the
+engine torque on the mounting is ``-M``. Joint-axes components rotate ``(Fx, Fy)`` into the
+joint frame documented with each joint class.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .constants import C_ANGULAR_VELOCITY, C_DISTANCE, STATUS_SUCCESS
+
+
+@dataclass(frozen=True)
+class SolverStatistics:
+    """Counters of one run."""
+
+    steps: int = 0  # accepted steps
+    newton_iterations: int = 0  # residual evaluations with a linear solve
+    factorizations: int = 0  # LU factorizations of the iteration matrix
+    rejected_steps: int = 0  # adaptive mode: steps repeated with a smaller size
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class JointReaction:
+    """Reaction of one joint on its body i over time, arrays of shape (N,)."""
+
+    fx: np.ndarray  # global x [N]
+    fy: np.ndarray  # global y [N]
+    moment: np.ndarray  # about the joint point on body i [Nm]
+    fx_joint: np.ndarray  # joint-axes x [N]
+    fy_joint: np.ndarray  # joint-axes y [N]
+
+    def to_dict(self) -> dict:
+        return {k: np.asarray(v).tolist() for k, v in self.__dict__.items()}
+
+
+def generalized_reactions(assembly, q, lam):
+    """Generalized reaction ``-G_e^T lambda_e`` of every joint on its 6 local coordinates.
+
+    Parameters
+    ----------
+    q : (N, n) array, lam : (N, m) array
+
+    Returns
+    -------
+    (N, J, 6) array
+    """
+    try:
+        from .compiled import compiled_reactions
+    except ImportError:
+        compiled_reactions = None
+    if compiled_reactions is not None:
+        return compiled_reactions(assembly, q, lam)
+    from .kernels import constraint_kernel
+
+    N = q.shape[0]
+    out = np.zeros((N, assembly.c_type.shape[0], 6))
+    for k in range(N):
+        qpad = np.append(q[k], 0.0)
+        for e in range(assembly.c_type.shape[0]):
+            neq, row, idx = assembly.c_neq[e], assembly.c_row[e], assembly.c_idx[e]
+            g, G, H, gt = np.zeros(neq), np.zeros((neq, 6)), np.zeros((neq, 6, 6)), np.zeros(neq)
+            constraint_kernel(assembly.c_type[e], assembly.c_par[e], qpad[idx], 0.0, g, G, H, gt)
+            out[k, e] = -G.T @ lam[k, row : row + neq]
+    return out
+
+
+def joint_reactions(assembly, q, lam) -> dict:
+    """``{joint name: JointReaction}`` from coordinates and multipliers (see module docstring)."""
+    gen = generalized_reactions(assembly, q, lam)
+    n = assembly.n
+    qpad = np.concatenate([q, np.zeros((q.shape[0], 1))], axis=1)
+    out = {}
+    for e, name in enumerate(assembly.joint_names):
+        idx = assembly.c_idx[e]
+        par = assembly.c_par[e]
+        fx, fy, mcg = gen[:, e, 0], gen[:, e, 1], gen[:, e, 2]
+        th_i = qpad[:, idx[2]]
+        if assembly.c_type[e] == C_ANGULAR_VELOCITY:
+            ax = ay = np.zeros_like(th_i)
+        else:
+            ax = np.cos(th_i) * par[0] - np.sin(th_i) * par[1]
+            ay = np.sin(th_i) * par[0] + np.cos(th_i) * par[1]
+        moment = mcg - (ax * fy - ay * fx)
+        if assembly.c_type[e] == C_DISTANCE:
+            aj = qpad[:, idx[5]]
+            pjx = qpad[:, idx[3]] + np.cos(aj) * par[2] - np.sin(aj) * par[3]
+            pjy = qpad[:, idx[4]] + np.sin(aj) * par[2] + np.cos(aj) * par[3]
+            frame = np.arctan2(pjy - qpad[:, idx[1]] - ay, pjx - qpad[:, idx[0]] - ax)
+        else:
+            frame = th_i + assembly.c_frame[e]
+        c, s = np.cos(frame), np.sin(frame)
+        out[name] = JointReaction(fx, fy, moment, c * fx + s * fy, -s * fx + c * fy)
+    del n
+    return out
+
+
+@dataclass
+class SimulationResult:
+    """Output of ``simulate``; arrays have N = stored steps + 1 rows (row 0 = initial state).
+
+    Attributes
+    ----------
+    t : (N,) [s]; q, v, a : (N, n) coordinates, velocities, accelerations (true q'', not the
+    generalized-alpha acceleration-like variable); lam : (N, m) multipliers;
+    status : 'success' | 'failed' | 'cancelled'; message : str (for 'failed' it names the
+    time and the reason); stats : SolverStatistics; path : 'numpy' | 'compiled' (which
+    implementation ran) and path_note (why).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    lam: np.ndarray
+    status: str = STATUS_SUCCESS
+    message: str = ""
+    stats: SolverStatistics = field(default_factory=SolverStatistics)
+    path: str = ""
+    path_note: str = ""
+    assembly: object = field(default=None, repr=False)
+    _reactions: dict | None = field(default=None, repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status == STATUS_SUCCESS
+
+    @property
+    def reactions(self) -> dict:
+        """``{joint name: JointReaction}``, computed on first access."""
+        if self._reactions is None:
+            self._reactions = joint_reactions(self.assembly, self.q, self.lam)
+        return self._reactions
+
+    def reaction(self, joint: str) -> JointReaction:
+        """Reaction of the named joint on its body i."""
+        if joint not in self.assembly.joint_names:
+            names = list(self.assembly.joint_names)
+            raise ValueError(f"joint {joint!r} is not in the model; joints: {names}")
+        return self.reactions[joint]
+
+    def coordinate(self, body: str, coordinate: str = "theta") -> np.ndarray:
+        """Time history (N,) of one body coordinate."""
+        return self.q[:, self._index(body, coordinate)]
+
+    def velocity(self, body: str, coordinate: str = "theta") -> np.ndarray:
+        """Time history (N,) of one body velocity."""
+        return self.v[:, self._index(body, coordinate)]
+
+    def _index(self, body, coordinate):
+        key = (body, coordinate)
+        if key not in self.assembly.coordinate_index:
+            raise ValueError(f"no coordinate {coordinate!r} of body {body!r}")
+        return self.assembly.coordinate_index[key]
+
+    def to_dict(self) -> dict:
+        """Plain-JSON dictionary (lists, floats, strings)."""
+
+        def clean(x):
+            return [None if not math.isfinite(v) else v for v in x] if x.ndim == 1 else [clean(r) for r in x]
+
+        return {
+            "t": clean(np.asarray(self.t)),
+            "q": clean(np.asarray(self.q)),
+            "v": clean(np.asarray(self.v)),
+            "a": clean(np.asarray(self.a)),
+            "lambda": clean(np.asarray(self.lam)),
+            "body_names": list(self.assembly.body_names),
+            "joint_names": list(self.assembly.joint_names),
+            "reactions": {k: r.to_dict() for k, r in self.reactions.items()},
+            "stats": self.stats.to_dict(),
+            "status": self.status,
+            "message": self.message,
+            "path": self.path,
+            "path_note": self.path_note,
+        }
