@@ -140,8 +140,11 @@ def _gas_force_function(spec: Cranktrain, k: int, crank_index: int, offset_rad: 
     return force
 
 
-def build_model(spec: Cranktrain, omega0: float, options: MbsOptions) -> CranktrainModel:
-    """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``."""
+def build_model(spec: Cranktrain, omega0: float, options, load: Moment | None = None) -> CranktrainModel:
+    """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``.
+
+    ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the
+    description's load on crank 1 when given (the run-up's drive)."""
     g, m = spec.geometry, spec.masses
     r, l, e = g.crank_radius_m, g.rod_length_m, g.pin_offset_m
     offsets = pin_offsets_rad(spec)
@@ -215,7 +218,9 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions) -> Cranktr
         s.add_force(RotationalSpringDamper("flywheel_shaft", body_i="flywheel", body_j="crank1",
                                            stiffness=spec.flywheel.stiffness_nm_per_rad * options.stiffness_factor))
 
-    if options.constant_speed:
+    if load is not None:
+        s.add_force(load)
+    elif getattr(options, "constant_speed", False):
         for k in range(1, n + 1):
             s.add_joint(AngularVelocityDriver(f"driver{k}", body_i=f"crank{k}", body_j=GROUND, omega=omega0))
     elif spec.load.kind == "damping":
@@ -289,9 +294,9 @@ class _Recovered:
         return self.reactions[joint]
 
 
-def _histories(model: CranktrainModel, sim) -> _Histories:
-    spec, system = model.spec, model.system
-    n = spec.n_cylinders
+def _shaft_histories(model: CranktrainModel, sim) -> _Histories:
+    """Crank speeds, section twists and moments against the shaft angle."""
+    n = model.spec.n_cylinders
     crank_theta = np.array([sim.coordinate(f"crank{k}") for k in range(1, n + 1)])
     crank_omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
     crank_alpha = np.array([sim.a[:, sim.assembly.coordinate_index[(f"crank{k}", "theta")]] for k in range(1, n + 1)])
@@ -299,6 +304,21 @@ def _histories(model: CranktrainModel, sim) -> _Histories:
     twist = np.diff(crank_theta - offsets, axis=0)
     section = (np.asarray(model.section_stiffness)[:, None] * twist
                + np.asarray(model.section_damping)[:, None] * np.diff(crank_omega, axis=0))
+    signals = {
+        "omega_rad_s": crank_omega[0],
+        "alpha_rad_s2": crank_alpha[0],
+        "crank_speed_rad_s": crank_omega,
+        "section_moment_nm": section,
+        "twist_rad": twist,
+        "time_s": sim.t,
+    }
+    return _Histories(crank_theta[0] - offsets[0, 0], signals)
+
+
+def _histories(model: CranktrainModel, sim) -> _Histories:
+    """Everything the steady-state result reports, against the shaft angle."""
+    spec, system = model.spec, model.system
+    shaft = _shaft_histories(model, sim)
     mount = sim.reaction("mount")
     g = spec.geometry
     top = math.sqrt((g.crank_radius_m + g.rod_length_m) ** 2 - g.pin_offset_m**2)
@@ -316,20 +336,15 @@ def _histories(model: CranktrainModel, sim) -> _Histories:
         block_vertical.append(fy)
         block_horizontal.append(-fx)
     signals = {
-        "omega_rad_s": crank_omega[0],
-        "alpha_rad_s2": crank_alpha[0],
-        "crank_speed_rad_s": crank_omega,
+        **shaft.signals,
         "free_force_vertical_n": -mount.fy,
         "free_force_horizontal_n": mount.fx,
         "torque_nm": mount.moment,
-        "section_moment_nm": section,
-        "twist_rad": twist,
         "piston_travel_m": np.array(travel),
         "cylinder_free_force_vertical_n": np.array(block_vertical),
         "cylinder_free_force_horizontal_n": np.array(block_horizontal),
-        "time_s": sim.t,
     }
-    return _Histories(crank_theta[0] - offsets[0, 0], signals)
+    return _Histories(shaft.shaft_rad, signals)
 
 
 def _resample(h: _Histories, grid_rad: np.ndarray) -> dict[str, np.ndarray]:
@@ -415,3 +430,139 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         del scalars["load_moment_nm"]
     return ModelResult(model="mbs", spec=spec, scalars=scalars, series=series, cylinders=cylinders,
                        message=f"integrator: {sim.path} ({sim.path_note})" if sim.path_note else "")
+
+
+RUNUP_MODES = ("drive", "reduced_load")  # How the run-up accelerates the engine.
+
+
+@dataclass(frozen=True)
+class RunupOptions:
+    """Options of the multibody run-up (thesis 5.4, 5.5: transient torsional response over speed).
+
+    speed_from_rpm, speed_to_rpm : speed range
+    mode : "drive" — crank 1 is held on a linear speed ramp by a dynamometer: the mean-gas load,
+        the moment that accelerates the rigid shaft along the ramp, and a damper
+        (``drive_damping_nms_per_rad``) between the ramp and crank 1; "reduced_load" — the
+        thesis' way: a constant load of ``load_fraction`` times the mean gas moment lets the engine
+        accelerate by itself (the run ends at speed_to_rpm or after ``max_time_s``)
+    rate_rpm_per_s : ramp rate of the drive
+    steps_per_rev_at_start : time step, constant over the run, as a fraction of the first revolution
+        (thesis: 800); the steps per revolution fall as the speed grows
+    drive_damping_nms_per_rad : damper between the speed ramp and crank 1 (default: 20 x shaft inertia
+        per second, which follows the ramp within a fraction of a percent)
+    The gas pressure is the description's curve at its nominal speed throughout, as in the thesis.
+    """
+
+    speed_from_rpm: float = 1000.0
+    speed_to_rpm: float = 7000.0
+    mode: str = "drive"
+    rate_rpm_per_s: float = 2000.0
+    load_fraction: float = 0.6
+    max_time_s: float = 30.0
+    steps_per_rev_at_start: int = 800
+    rho_inf: float = 0.9
+    stiffness_factor: float = 1.0
+    drive_damping_nms_per_rad: float | None = None
+    path: str = "auto"
+
+    def __post_init__(self):
+        checks.number("speed_from_rpm", self.speed_from_rpm, 10.0, 30000.0, unit="rpm")
+        checks.number("speed_to_rpm", self.speed_to_rpm, 10.0, 30000.0, unit="rpm")
+        if self.speed_to_rpm <= self.speed_from_rpm:
+            from engines.errors import SpecError
+
+            raise SpecError("speed_to_rpm", f"must exceed speed_from_rpm = {self.speed_from_rpm:g} rpm")
+        checks.choice("mode", self.mode, RUNUP_MODES)
+        checks.number("rate_rpm_per_s", self.rate_rpm_per_s, 1.0, 1e6, unit="rpm/s")
+        checks.number("load_fraction", self.load_fraction, 0.0, 1.0, hi_open=True)
+        checks.number("max_time_s", self.max_time_s, 0.01, 3600.0, unit="s")
+        checks.integer("steps_per_rev_at_start", self.steps_per_rev_at_start, 20, 20000)
+        checks.number("rho_inf", self.rho_inf, 0.0, 1.0)
+        checks.number("stiffness_factor", self.stiffness_factor, 1e-6, 1e6)
+        if self.drive_damping_nms_per_rad is not None:
+            checks.number("drive_damping_nms_per_rad", self.drive_damping_nms_per_rad, 0.0, 1e9, lo_open=True)
+        checks.choice("path", self.path, ("auto", "numpy", "compiled"))
+
+    @property
+    def constant_speed(self) -> bool:
+        return False
+
+
+def _runup_load(spec: Cranktrain, options: RunupOptions, crank1_index: int, duration_s: float) -> Moment:
+    mean = float(mean_gas_moment_nm(spec).sum())
+    if options.mode == "reduced_load":
+        return Moment("load", body="crank1", value=-options.load_fraction * mean)
+    from engines.rigid_shaft import shaft_inertia_kgm2
+
+    inertia = shaft_inertia_kgm2(spec)
+    damping = options.drive_damping_nms_per_rad or 20.0 * inertia
+    w_from, w_to = options.speed_from_rpm * math.pi / 30.0, options.speed_to_rpm * math.pi / 30.0
+    slope = (w_to - w_from) / duration_s
+    feed_forward = inertia * slope  # moment that accelerates the rigid shaft along the ramp
+
+    def drive(t, q, v):
+        reference = w_from + slope * min(t, duration_s)
+        return -mean + feed_forward + damping * (reference - v[crank1_index])
+
+    return Moment("load", body="crank1", function=drive)
+
+
+def _window_amplitudes(h: _Histories, cycle: float, sections: int) -> dict[str, np.ndarray]:
+    """Per working cycle of crank 1: the mean speed and each section's half peak-to-peak moment."""
+    count = int(h.shaft_rad[-1] // cycle)
+    which = np.minimum((h.shaft_rad // cycle).astype(int), count)
+    speed, amplitude, twist = [], [[] for _ in range(sections)], [[] for _ in range(sections)]
+    for w in range(1, count):  # the first cycle still carries the start transient
+        rows = which == w
+        if rows.sum() < 8:
+            continue
+        speed.append(float(np.mean(h.signals["omega_rad_s"][rows])) * 30.0 / math.pi)
+        for k in range(sections):
+            amplitude[k].append(0.5 * float(np.ptp(h.signals["section_moment_nm"][k][rows])))
+            twist[k].append(0.5 * float(np.ptp(h.signals["twist_rad"][k][rows])))
+    return {"speed_rpm": np.array(speed), "section_moment_amplitude_nm": [np.array(a) for a in amplitude],
+            "twist_amplitude_rad": [np.array(a) for a in twist]}
+
+
+def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progress=None) -> ModelResult:
+    """Multibody run-up: the section moment amplitude per working cycle against the current speed."""
+    options = options or RunupOptions()
+    start_spec = spec.with_changes(speed_rpm=options.speed_from_rpm)
+    omega0, problem = initial_speed_rad_s(start_spec, MbsOptions())
+    if problem:
+        return failed("mbs-runup", spec, problem)
+    duration = (options.speed_to_rpm - options.speed_from_rpm) / options.rate_rpm_per_s
+    if options.mode == "reduced_load":
+        duration = options.max_time_s
+    probe = build_model(spec, omega0, options, load=Moment("load", body="crank1"))
+    crank1 = probe.system.coordinate_index("crank1")
+    model = build_model(spec, omega0, options, load=_runup_load(spec, options, crank1, duration))
+    step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
+
+    def report(t, fraction):
+        if progress is None:
+            return True
+        return progress(float(fraction), "mbs-runup")
+
+    started = time.perf_counter()
+    sim = simulate(model.system, duration, step, rho_inf=options.rho_inf, path=options.path, progress=report)
+    wall = time.perf_counter() - started
+    stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations, "solve_wall_s": wall,
+             "initial_speed_rad_s": omega0, "time_step_s": step}
+    if sim.status == "cancelled":
+        return ModelResult(model="mbs-runup", spec=spec, status="cancelled", message="cancelled", scalars=stats)
+    if not sim.success:
+        return failed("mbs-runup", spec, f"multibody integration failed: {sim.message}", scalars=stats)
+    h = _shaft_histories(model, sim)
+    windows = _window_amplitudes(h, math.radians(spec.cycle_deg), spec.n_cylinders - 1)
+    reached = float(sim.velocity("crank1")[-1]) * 30.0 / math.pi
+    warnings = []
+    if reached < 0.99 * options.speed_to_rpm:
+        warnings.append(f"the run ended at {reached:.0f} rpm, below speed_to_rpm = {options.speed_to_rpm:g}")
+    scalars = {**stats, "final_speed_rpm": reached,
+               "section_moment_amplitude_max_nm": [float(a.max()) if a.size else 0.0
+                                                   for a in windows["section_moment_amplitude_nm"]]}
+    peaks = [float(windows["speed_rpm"][int(np.argmax(a))]) if a.size else math.nan
+             for a in windows["section_moment_amplitude_nm"]]
+    scalars["section_moment_peak_speed_rpm"] = peaks
+    return ModelResult(model="mbs-runup", spec=spec, scalars=scalars, series=windows, warnings=warnings)
