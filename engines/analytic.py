@@ -143,7 +143,8 @@ def _solve_balanced(spec: Cranktrain, grid: ShaftGrid, load: float) -> RigidSolu
     target = grid.cycle_rad / w_nom
 
     def residual(w0: float) -> float:
-        return shaft.cycle_time(w0)[0] - target
+        t = shaft.cycle_time(w0)[0]
+        return t - target if math.isfinite(t) else 1e300  # at or below the critical speed: T is infinite
 
     lowest = crit * (1.0 + CRITICAL_MARGIN)
     critical_mean_rpm = 0.0
