@@ -4,12 +4,22 @@ import csv
 import io
 
 
+def _flatten(series: dict, prefix: str = ""):
+    """(name, value) pairs with nested mappings (a comparison's ``models``) as ``model.name``."""
+    for name, value in series.items():
+        if isinstance(value, dict):
+            inner = name if name != "models" else ""
+            yield from _flatten(value, f"{prefix}{inner}." if inner else prefix)
+        else:
+            yield f"{prefix}{name}", value
+
+
 def series_columns(result: dict) -> dict[str, list]:
     """Flat columns of a result's series: arrays by name, lists of arrays as ``name_1..``, cylinders as
     ``cyl1_<name>``. Only columns as long as the first one (the grid) are kept."""
     series = result.get("series", {})
     columns: dict[str, list] = {}
-    for name, value in series.items():
+    for name, value in _flatten(series):
         if name == "cylinders":
             for k, cylinder in enumerate(value, start=1):
                 for sub, array in cylinder.items():

@@ -37,7 +37,7 @@ def non_finite_names(values: dict, prefix: str = "") -> list[str]:
         elif isinstance(value, list | tuple) and value and isinstance(value[0], dict):
             for i, item in enumerate(value):
                 bad += non_finite_names(item, f"{path}[{i}].")
-        else:
+        elif value is not None:
             try:
                 numbers = np.asarray(value, dtype=float)
             except (TypeError, ValueError):
