@@ -328,10 +328,9 @@ def synthesise(spectrum: np.ndarray, samples: int) -> np.ndarray:
     h = spectrum.shape[-1] - 1
     if samples // 2 <= h:
         raise ValueError(f"samples ({samples}) must exceed twice the highest harmonic ({h})")
-    full = np.zeros((*spectrum.shape[:-1], samples // 2 + 1), dtype=complex)
-    full[..., :h + 1] = spectrum * (0.5 * samples)
-    full[..., 0] = spectrum[..., 0] * samples
-    return np.fft.irfft(full, n=samples, axis=-1)
+    scaled = spectrum * (0.5 * samples)
+    scaled[..., 0] *= 2.0
+    return np.fft.irfft(scaled, n=samples, axis=-1)  # zero-pads the harmonics above H
 
 
 def load_moment_nm(spec: Cranktrain, mean_crank_moments_nm: np.ndarray, speed_rpm: float) -> np.ndarray:
@@ -356,18 +355,26 @@ def load_moment_nm(spec: Cranktrain, mean_crank_moments_nm: np.ndarray, speed_rp
 class Response:
     """Steady-state response in one-sided Fourier coefficients (see :func:`cycle_spectrum`), harmonics 0..H.
 
-    deflection : (S, n, H + 1) deflection of every inertia [rad] (order 0: static, the first inertia at 0)
-    velocity : (S, n, H + 1) its rate [rad/s] (order 0: 0)
-    section_moment : (S, n - 1, H + 1) section moments [Nm]
-    twist : (S, n - 1, H + 1) ``phi_{s+1} - phi_s`` [rad]
+    Arrays put the inertia or section first, then the speed, then the harmonic, so that one section's row
+    over all speeds is contiguous:
+
+    deflection : (n, S, H + 1) deflection of every inertia [rad] (order 0: static, the first inertia at 0)
+    section_moment : (n - 1, S, H + 1) section moments [Nm]
+    twist : (n - 1, S, H + 1) ``phi_{s+1} - phi_s`` [rad]
+    harmonic_omega_rad_s : (S, H + 1) circular frequency of every harmonic
     acceleration_rad_s2 : (S,) rigid-body acceleration left by an unbalanced load (0 in steady state)
     """
 
     deflection: np.ndarray
-    velocity: np.ndarray
     section_moment: np.ndarray
     twist: np.ndarray
+    harmonic_omega_rad_s: np.ndarray
     acceleration_rad_s2: np.ndarray
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """(n, S, H + 1) rate of the deflection [rad/s] (order 0: 0)."""
+        return 1j * self.harmonic_omega_rad_s * self.deflection
 
 
 def forced_response(model: TorsionModel, cycle_omega_rad_s, crank_spectrum: np.ndarray, load_nm,
@@ -389,29 +396,20 @@ def forced_response(model: TorsionModel, cycle_omega_rad_s, crank_spectrum: np.n
         eps = eps[None]
     n_speed, _, h1 = eps.shape
     n = model.n_dof
-    force = np.zeros((n, n_speed, h1), dtype=complex)
-    force[model.crank_dof] = np.moveaxis(eps, 1, 0)
     w_n = omega[:, None] * np.arange(h1)  # (S, H + 1)
-    x = np.zeros_like(force)
-    x[:, :, 1:] = model.solve_dof_first(w_n[:, 1:].reshape(-1), force[:, :, 1:].reshape(n, -1)).reshape(
-        n, n_speed, h1 - 1)
-    x = np.moveaxis(x, 0, 1)  # (S, n, H + 1)
-    dx = np.diff(x, axis=1)
-    moments = (model.stiffness_nm_per_rad[:, None] + 1j * model.relative_damping_nms_per_rad[:, None]
-               * w_n[:, None, :]) * dx
-    mean = force[:, :, 0].real.T.copy()
+    force = np.zeros((n, n_speed, h1 - 1), dtype=complex)
+    force[model.crank_dof] = np.moveaxis(eps[:, :, 1:], 1, 0)
+    x = np.zeros((n, n_speed, h1), dtype=complex)
+    x[:, :, 1:] = model.solve_dof_first(w_n[:, 1:].reshape(-1), force.reshape(n, -1)).reshape(n, n_speed, h1 - 1)
+    mean = eps[:, :, 0].real.copy()
+    if model.flywheel_dof is not None:
+        mean = np.insert(mean, model.flywheel_dof, 0.0, axis=1)
     mean[:, model.load_dof] -= np.broadcast_to(np.asarray(load_nm, dtype=float), (n_speed,))
     static, alpha = model.static_section_moments(mean)
     if static_moments and n > 1:
-        moments[:, :, 0] = static
-        x[:, 1:, 0] = np.cumsum(static / model.stiffness_nm_per_rad, axis=1)
-        dx[:, :, 0] = x[:, 1:, 0] - x[:, :-1, 0]
-    else:
-        moments[:, :, 0] = 0.0
-    return Response(
-        deflection=x,
-        velocity=1j * w_n[:, None, :] * x,
-        section_moment=moments,
-        twist=dx,
-        acceleration_rad_s2=alpha,
-    )
+        x[1:, :, 0] = np.cumsum(static.T / model.stiffness_nm_per_rad[:, None], axis=0)
+    twist = x[1:] - x[:-1]
+    moments = twist * model.stiffness_nm_per_rad[:, None, None]
+    moments[:, :, 1:] += twist[:, :, 1:] * (1j * w_n[:, 1:]) * model.relative_damping_nms_per_rad[:, None, None]
+    return Response(deflection=x, section_moment=moments, twist=twist, harmonic_omega_rad_s=w_n,
+                    acceleration_rad_s2=alpha)

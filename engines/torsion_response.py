@@ -136,10 +136,10 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
     md = modes(model)
 
     sec = model.crank_sections
-    moment_series = synthesise(resp.section_moment[0], samples)
-    twist_series = synthesise(resp.twist[0], samples)
-    speed_series = spec.omega_rad_s + synthesise(resp.velocity[0], samples)
-    deflection_series = synthesise(resp.deflection[0], samples)
+    moment_series = synthesise(resp.section_moment[:, 0], samples)
+    twist_series = synthesise(resp.twist[:, 0], samples)
+    speed_series = spec.omega_rad_s + synthesise(resp.velocity[:, 0], samples)
+    deflection_series = synthesise(resp.deflection[:, 0], samples)
     amplitude = 0.5 * (moment_series.max(axis=1) - moment_series.min(axis=1))
     twist_amplitude = 0.5 * (twist_series.max(axis=1) - twist_series.min(axis=1))
     alpha = float(resp.acceleration_rad_s2[0])
@@ -157,11 +157,11 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         "damping_ratios": md.damping_ratios.tolist(),
         "load_moment_nm": load,
         "shaft_acceleration_rad_s2": alpha,
-        "section_moment_mean_nm": resp.section_moment[0, sec, 0].real.tolist(),
+        "section_moment_mean_nm": resp.section_moment[sec, 0, 0].real.tolist(),
         "section_moment_amplitude_nm": amplitude[sec].tolist(),
-        "twist_mean_rad": resp.twist[0, sec, 0].real.tolist(),
+        "twist_mean_rad": resp.twist[sec, 0, 0].real.tolist(),
         "twist_amplitude_rad": twist_amplitude[sec].tolist(),
-        "dominant_orders": dominant_orders(spec, np.abs(resp.section_moment[0, sec])),
+        "dominant_orders": dominant_orders(spec, np.abs(resp.section_moment[sec, 0])),
     }
     series = {
         "shaft_deg": shaft_deg,

@@ -7,9 +7,10 @@ Everything is one batched computation over all speeds and harmonics:
    proportional to ``w^2`` on a fixed shaft-angle grid. The gas part depends on the speed only through
    the gas tables, whose Fourier coefficients :func:`engines.gas.gas_curve` interpolates linearly between
    the table speeds (nearest table outside their range), and the crank moment is linear in the gas
-   force. So the DFT of the crank moments at any speed is ``G(w) + w^2 U``: ``U`` from one run without
-   gas, ``G`` interpolated linearly between the DFTs at the table speeds. :func:`excitation_spectra` is
-   exact to rounding (tests check it against direct :func:`~engines.kinetostatic.crank_moments_nm` calls).
+   force. So the DFT of the crank moments at any speed is ``G(w) + w^2 U``: ``U`` the mass moment per unit
+   ``w^2``, ``G`` interpolated linearly between the DFTs of the gas moment at the table speeds.
+   :func:`excitation_spectra` is exact to rounding (tests check it against direct
+   :func:`~engines.kinetostatic.crank_moments_nm` calls).
 2. One vectorised tridiagonal solve for all speeds x harmonics (:meth:`TorsionModel.solve`).
 3. Synthesis over the cycle by one inverse FFT per speed and section on a grid of at least
    ``PEAK_OVERSAMPLING`` points per harmonic (a power of two), peaks refined by a parabola.
@@ -37,10 +38,12 @@ import numpy as np
 
 from engines import checks
 from engines.constants import MAX_HARMONICS, MAX_SPEED_RPM, STATIC_MOMENTS
-from engines.description import Cranktrain, Gas
+from engines.crank_forces import crank_angles_rad
+from engines.description import Cranktrain
 from engines.errors import SpecError
-from engines.gas import default_tables
-from engines.kinetostatic import crank_moments_nm, shaft_grid_deg
+from engines.gas import default_tables, gas_force_n
+from engines.kinematics import slider_crank
+from engines.kinetostatic import shaft_grid_deg
 from engines.results import ModelResult
 from engines.torsion import cycle_spectrum, equivalent_model, forced_response, load_moment_nm, modes, synthesise
 from engines.torsion_response import check_harmonics, order_of_harmonic, resolve_inertia_model
@@ -100,22 +103,24 @@ def excitation_spectra(spec: Cranktrain, speeds_rpm, harmonics: int, step_deg: f
     """DFT coefficients (:func:`~engines.torsion.cycle_spectrum`) of the crank moments at many speeds.
 
     Returns (S, n_cyl, harmonics + 1); equal to ``cycle_spectrum(crank_moments_nm(spec, grid, speed))`` at
-    every speed, computed from one gas-free run and one run per gas table (module docstring, step 1).
+    every speed (module docstring, step 1). The crank moment is evaluated as in
+    :func:`engines.crank_forces.cylinder_forces` at zero angular acceleration, ``(F_G - m_osc u'' w^2) u'``:
+    the mass part ``-m_osc u'' u'`` per unit ``w^2`` once, the gas part ``F_G u'`` once per gas table; the tests
+    hold this to the direct call.
     """
     speeds = np.atleast_1d(np.asarray(speeds_rpm, dtype=float))
     grid = shaft_grid_deg(spec, step_deg)
-    ref = spec.speed_rpm
-    w2_ref = (ref * np.pi / 30.0) ** 2
-    mass_unit = cycle_spectrum(crank_moments_nm(spec.with_changes(gas=Gas(kind="none")), grid, ref),
-                               harmonics) / w2_ref
+    g = spec.geometry
+    kin = slider_crank(crank_angles_rad(spec, grid), g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
     knots = gas_knot_speeds(spec)
-    # Weights of the mass part (w^2) and of the gas spectra at the knots, then one real matrix product.
+    # Basis signals: the mass moment per unit w^2, then the gas moment at every table speed; one DFT for all.
+    signals = np.empty((knots.size + 1, spec.n_cylinders, grid.size))
+    signals[0] = -spec.oscillating_mass_kg * kin.ddu * kin.du
+    for j, k in enumerate(knots):
+        signals[j + 1] = gas_force_n(spec, grid, k) * kin.du
+    basis = cycle_spectrum(signals, harmonics)
     weights = np.zeros((speeds.size, knots.size + 1))
     weights[:, 0] = (speeds * np.pi / 30.0) ** 2
-    basis = [mass_unit]
-    if knots.size:
-        basis += [cycle_spectrum(crank_moments_nm(spec, grid, k), harmonics) - (k * np.pi / 30.0) ** 2 * mass_unit
-                  for k in knots]
     if knots.size == 1:
         weights[:, 1] = 1.0
     elif knots.size > 1:
@@ -124,8 +129,9 @@ def excitation_spectra(spec: Cranktrain, speeds_rpm, harmonics: int, step_deg: f
         rows = np.arange(speeds.size)
         weights[rows, j] = 1.0 - t
         weights[rows, j + 1] = t
-    stacked = np.stack(basis).view(float).reshape(len(basis), -1)
-    return (weights @ stacked).view(complex).reshape(speeds.size, *mass_unit.shape)
+    # One real matrix product over the (real, imaginary) pairs of all coefficients.
+    out = weights @ basis.view(float).reshape(len(basis), -1)
+    return out.view(complex).reshape(speeds.size, *basis.shape[1:])
 
 
 def half_peak_to_peak(rows: np.ndarray) -> np.ndarray:
@@ -181,30 +187,30 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
     samples = synthesis_samples(h)
     amplitude = half_peak_to_peak(synthesise(resp.section_moment, samples))
     twist_amplitude = half_peak_to_peak(synthesise(resp.twist, samples))
-    order_amp = np.abs(resp.section_moment)  # (S, n_sec, H + 1)
+    order_amp = np.abs(resp.section_moment[:, :, 1:int(options.max_order / unit + 1e-9) + 1])  # (n_sec, S, orders)
     md = modes(model)
 
     sec = model.crank_sections
     series = {
         "speed_rpm": speeds,
-        "section_moment_amplitude_nm": [amplitude[:, s] for s in sec],
-        "twist_amplitude_rad": [twist_amplitude[:, s] for s in sec],
-        "section_moment_mean_nm": [resp.section_moment[:, s, 0].real for s in sec],
+        "section_moment_amplitude_nm": [amplitude[s] for s in sec],
+        "twist_amplitude_rad": [twist_amplitude[s] for s in sec],
+        "section_moment_mean_nm": [resp.section_moment[s, :, 0].real for s in sec],
     }
     harmonic_list = [n for n in range(1, h + 1) if n * unit <= options.max_order + 1e-9]
     orders = [n * unit for n in harmonic_list]
     for n, order in zip(harmonic_list, orders, strict=True):
-        series[f"section_moment_amplitude_order_{order:g}_nm"] = [order_amp[:, s, n] for s in sec]
+        series[f"section_moment_amplitude_order_{order:g}_nm"] = [order_amp[s, :, n - 1] for s in sec]
     series["campbell_natural_frequency_hz"] = [np.full(speeds.shape, f) for f in md.natural_frequencies_hz]
     series["campbell_order_frequency_hz"] = [order * speeds / 60.0 for order in orders]
     if model.flywheel_dof is not None:
-        series["flywheel_section_moment_amplitude_nm"] = amplitude[:, 0]
+        series["flywheel_section_moment_amplitude_nm"] = amplitude[0]
 
     critical = []
     for order, mode, speed, f, n in critical_speeds(md.natural_frequencies_hz, unit, h, speeds[0], speeds[-1]):
         i = int(np.argmin(np.abs(speeds - speed)))
         critical.append({"order": order, "mode": mode, "speed_rpm": speed, "frequency_hz": f,
-                         "order_amplitude_nm": float(order_amp[i, :, n].max()) if model.n_sections else 0.0})
+                         "order_amplitude_nm": float(np.abs(resp.section_moment[:, i, n]).max())})
     scalars = {
         "harmonics": h,
         "inertia_model": inertia_model,
