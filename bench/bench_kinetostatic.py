@@ -45,7 +45,8 @@ def main():
     baseline_ms = best_ms(lambda: per_angle_baseline(spec, grid, gas), 5)
     print(f"kinetostatic, 4 cylinders x {grid.size} angles: {model_ms:.3f} ms per run "
           f"(target < {TARGET_MS} ms: {'met' if model_ms < TARGET_MS else 'MISSED'})")
-    print(f"baseline, per-angle Python loop (torque only): {baseline_ms:.3f} ms; speed-up {baseline_ms / model_ms:.0f}x")
+    print(f"baseline, per-angle Python loop (torque only): {baseline_ms:.3f} ms;"
+          f" speed-up {baseline_ms / model_ms:.0f}x")
 
 
 if __name__ == "__main__":

@@ -43,7 +43,7 @@ def slider_crank(theta, crank_radius_m: float, rod_length_m: float, pin_offset_m
     slope = lateral * inv_axial
     # position s = r cos + axial; u = s_max - s, so du = -ds and ddu = -d2s.
     du = r * sin_t + slope * d_lateral
-    ddu = r * cos_t + (d_lateral * d_lateral - lateral * r * sin_t) * inv_axial + slope * slope * d_lateral * d_lateral * inv_axial
+    ddu = r * cos_t + (d_lateral * d_lateral * (1.0 + slope * slope) - lateral * r * sin_t) * inv_axial
     outermost = np.sqrt((l + r) ** 2 - e * e)
     return SliderCrankState(
         u=outermost - r * cos_t - axial,
