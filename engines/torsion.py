@@ -145,7 +145,10 @@ class TorsionModel:
         if np.any(bad):
             wb = w[bad][:, None, None]
             a = self.K() + 1j * wb * self.C() - wb**2 * self.M()
-            x[:, bad] = np.linalg.solve(a, force[:, bad].T[..., None])[..., 0].T
+            try:
+                x[:, bad] = np.linalg.solve(a, force[:, bad].T[..., None])[..., 0].T
+            except np.linalg.LinAlgError:  # undamped and exactly at a natural frequency: no steady state
+                x[:, bad] = np.nan
         return x
 
     def section_moments(self, omega_rad_s: np.ndarray, x: np.ndarray) -> np.ndarray:

@@ -190,3 +190,10 @@ def test_cli(tmp_path, capsys):
     assert data["scalars"]["natural_frequencies_hz"] == pytest.approx([1303.364], rel=1e-6)
     assert main(["run", str(path), "--model", "frequency", "-o", "static_moments=nope"]) == 2
     assert "options.static_moments" in capsys.readouterr().err
+
+
+@pytest.mark.skip(reason="waits for the cranktrain MBS (engines.cranktrain_mbs, another issue)")
+def test_agreement_with_mbs_thesis_5_4_2():
+    """Issue 6: section moment of thesis-2cyl-gas, J_F = 1, within 3 % rms of the MBS amplitude with order 0
+    included and Frahme on. To write when ``run_model("mbs", ...)`` returns ``section_moment_nm`` on the
+    shaft grid of the last settled cycle: compare ``rms(T_freq - T_mbs) / rms(T_mbs) < 0.03``."""
