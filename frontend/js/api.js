@@ -38,11 +38,15 @@ export const getResult = (id) => request("GET", `/api/jobs/${id}/result`);
 export const cancelJob = (id) => request("DELETE", `/api/jobs/${id}`);
 export const resultCsvUrl = (id) => `/api/jobs/${id}/result?format=csv`;
 
-/** Names of the models the server offers, whatever shape /api/models answers in. */
-export async function getModelNames() {
+/** `{names, options}`: the models the server offers and, where it says, each one's option defaults. */
+export async function getModels() {
   const data = await request("GET", "/api/models");
   const list = Array.isArray(data) ? data : Array.isArray(data?.data) ? data.data : null;
-  if (list) return list.map((m) => (typeof m === "string" ? m : m.name)).filter(Boolean);
-  if (data && typeof data === "object") return Object.keys(data.models ?? data);
-  return [];
+  const options = {};
+  if (list) {
+    const names = list.map((m) => (typeof m === "string" ? m : m.name)).filter(Boolean);
+    for (const m of list) if (m && typeof m === "object" && m.options && typeof m.options === "object") options[m.name] = m.options;
+    return { names, options };
+  }
+  return { names: data && typeof data === "object" ? Object.keys(data.models ?? data) : [], options };
 }

@@ -42,6 +42,8 @@ export const GROUPS = [
     { path: "settle_cycles", label: "Settle cycles", unit: "count", integer: true },
     { path: "cycles", label: "Kept cycles", unit: "count", integer: true },
     { path: "rho_inf", label: "Numerical damping rho_inf", unit: "count" },
+    { path: "frahme", label: "Frahme inertia (frequency)", type: "select", boolean: true, choices: [["true", "on"], ["false", "off"]] },
+    { path: "static_moments", label: "Static moments (frequency)", type: "select", choices: [["include", "include"], ["exclude", "exclude (V-Engine)"]] },
     { path: "speed_from_rpm", label: "Sweep from", unit: "rpm" },
     { path: "speed_to_rpm", label: "Sweep to", unit: "rpm" },
     { path: "speed_step_rpm", label: "Sweep step", unit: "rpm" },
@@ -50,7 +52,7 @@ export const GROUPS = [
 
 export const DEFAULT_OPTIONS = {
   steps_per_rev: 400, settle_cycles: 2, cycles: 1, rho_inf: 0.9,
-  speed_from_rpm: 1000, speed_to_rpm: 7000, speed_step_rpm: 10,
+  frahme: true, static_moments: "include", speed_from_rpm: 1000, speed_to_rpm: 7000, speed_step_rpm: 10,
 };
 
 const idFor = (target, path) => `f-${target}-${path.replace(/[^a-z0-9]+/gi, "-")}`;
@@ -115,7 +117,7 @@ export function buildForm(root, onEdit) {
     const obj = input.dataset.target === "options" ? state.options : state.spec;
     const raw = input.value.trim();
     if (def.type === "text" || def.type === "select") {
-      setPath(obj, def.path, input.value);
+      setPath(obj, def.path, def.boolean ? input.value === "true" : input.value);
       if (def.path === "load.kind") fixLoad(state.spec);
       if (def.path === "gas.kind" && input.value !== "table") setPath(state.spec, "gas.tables", []);
     } else if (raw === "" && def.optional) {
@@ -134,7 +136,7 @@ export function buildForm(root, onEdit) {
         const obj = input.dataset.target === "options" ? state.options : state.spec;
         const value = getPath(obj, def.path);
         if (document.activeElement !== input) {
-          if (def.type === "text" || def.type === "select") input.value = value ?? (def.choices?.[0]?.[0] ?? "");
+          if (def.type === "text" || def.type === "select") input.value = value === undefined || value === null ? (def.choices?.[0]?.[0] ?? "") : String(value);
           else input.value = typeof value === "number" ? fmtInput(UNITS[def.unit].fromSI(value)) : "";
         }
         row.hidden = def.showIf ? !def.showIf(state.spec) : false;

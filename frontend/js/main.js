@@ -17,13 +17,14 @@ const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas pr
 // Options each model takes from the solver settings (a model that rejects one gets it dropped).
 const MODEL_OPTIONS = {
   mbs: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
+  frequency: ["frahme", "static_moments"],
   "mbs-runup": ["steps_per_rev", "rho_inf", "speed_from_rpm", "speed_to_rpm"],
-  compare: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
-  "frequency-sweep": ["speed_from_rpm", "speed_to_rpm", "speed_step_rpm"],
+  compare: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf", "frahme", "static_moments"],
+  "frequency-sweep": ["speed_from_rpm", "speed_to_rpm", "speed_step_rpm", "frahme", "static_moments"],
 };
 
 const $ = (sel) => document.querySelector(sel);
-const state = { spec: null, options: { ...DEFAULT_OPTIONS }, valid: false, lastPreviewKey: "" };
+const state = { spec: null, options: { ...DEFAULT_OPTIONS }, valid: false, lastPreviewKey: "", modelOptions: {} };
 let form;
 let runs;
 let validateSeq = 0;
@@ -79,11 +80,13 @@ async function runValidate() {
     showFieldErrors([]);
     $("#form-errors").replaceChildren();
     setStatus("valid", "valid");
+    $("#derived").classList.remove("stale");
     renderDerived($("#derived"), answer?.derived ?? {});
     schedulePreview(answer?.spec ?? spec);
   } catch (err) {
     if (seq !== validateSeq) return;
     state.valid = false;
+    $("#derived").classList.add("stale");
     const fields = err.fields?.length ? err.fields : [{ path: "", message: err.message }];
     const unclaimed = showFieldErrors(fields);
     const list = $("#form-errors");
@@ -134,7 +137,7 @@ function updateSectionSelects() {
 
 function redraw() {
   const visible = runs.visible();
-  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options, cycleDeg: cycleDeg() });
+  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options, cycleDeg: cycleDeg(), legendEl: $("#angle-legend") });
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
 }
@@ -149,8 +152,12 @@ function onProgress(run) {
   $("#cancel").disabled = active.length === 0;
 }
 
+/** The solver settings a model takes; only keys the server lists for it, when it lists them. */
 function optionsFor(model) {
-  return Object.fromEntries((MODEL_OPTIONS[model] ?? []).filter((k) => Number.isFinite(state.options[k])).map((k) => [k, state.options[k]]));
+  const known = state.modelOptions[model];
+  return Object.fromEntries((MODEL_OPTIONS[model] ?? [])
+    .filter((k) => state.options[k] !== null && state.options[k] !== undefined && (!known || k in known))
+    .map((k) => [k, state.options[k]]));
 }
 
 async function startRun(model) {
@@ -163,7 +170,9 @@ async function startRun(model) {
 async function initModels() {
   let names = [];
   try {
-    names = await api.getModelNames();
+    const models = await api.getModels();
+    names = models.names;
+    state.modelOptions = models.options;
   } catch (err) {
     $("#server-status").textContent = `models unavailable: ${err.message}`;
   }

@@ -38,10 +38,10 @@ const seriesLen = (s) => s.shaft_deg?.length ?? 0;
 function baseLayout(xTitle, yTitle, empty) {
   const layout = {
     uirevision: UIREVISION,
-    margin: { l: 64, r: 16, t: 8, b: 44 },
+    margin: { l: 60, r: 12, t: 6, b: 42 },
     xaxis: { title: { text: xTitle }, zeroline: false, automargin: true },
     yaxis: { title: { text: yTitle }, automargin: true },
-    legend: { orientation: "h", x: 0, y: 1.02, yanchor: "bottom", font: { size: 11 } },
+    legend: { orientation: "h", x: 0, y: 1.0, yanchor: "bottom", font: { size: 10 }, tracegroupgap: 0 },
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
     plot_bgcolor: "#fff",
@@ -70,7 +70,8 @@ function line(part, run, x, y, suffix = "", extra = {}) {
     line: { color: extra.color ?? style.color, dash: DASHES[run.dash % DASHES.length], width: extra.width ?? 1.8 },
     opacity: extra.opacity ?? 1,
     legendgroup: `${run.key}-${part.model}`,
-    meta: { run: run.key, model: part.model },
+    meta: { run: run.key, model: part.model, key: `${style.label} · ${run.tag}`, color: extra.color ?? style.color, dash: DASHES[run.dash % DASHES.length] },
+    showlegend: extra.showlegend ?? true,
     hovertemplate: `%{x:.1f}, %{y:.4g}<extra>${style.label}</extra>`,
   };
 }
@@ -107,91 +108,93 @@ export function angleTraces(runs, section) {
   return out;
 }
 
+const LABELLED_CRITICAL = 8; // Critical speeds marked in the sweep plot (the strongest orders).
+
 function sweepFigure(runs, section) {
   const traces = [];
   const shapes = [];
-  for (const run of runs) {
+  const annotations = [];
+  const sweeps = runs.filter((run) => splitResult(run.result).some((p) => Array.isArray(p.series.speed_rpm)));
+  for (const run of sweeps) {
     for (const part of splitResult(run.result)) {
       const s = part.series;
       if (!Array.isArray(s.speed_rpm) || !Array.isArray(s.section_moment_amplitude_nm)) continue;
       s.section_moment_amplitude_nm.forEach((arr, k) => {
         if (!Array.isArray(arr) || arr.length !== s.speed_rpm.length) return;
         if (section !== "all" && Number(section) !== k + 1) return;
-        traces.push(line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, { color: PALETTE[k % PALETTE.length] }));
+        const trace = line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, { color: PALETTE[k % PALETTE.length] });
+        if (sweeps.length === 1) {
+          trace.name = `section ${k + 1} (${MODEL_STYLE[part.model]?.label ?? part.model})`;
+          trace.line.dash = "solid";
+        }
+        traces.push(trace);
       });
-      const crit = criticalSpeeds(part);
-      if (crit.length) {
-        const top = Math.max(...s.section_moment_amplitude_nm.flat().filter(Number.isFinite), 1);
-        traces.push({
-          type: "scatter", mode: "markers+text", name: `critical speeds · ${run.tag}`,
-          x: crit.map((c) => c.speed_rpm), y: crit.map(() => top * 1.05),
-          text: crit.map((c) => `${fmt(c.order, 3)}`), textposition: "top center",
-          marker: { symbol: "triangle-down", size: 9, color: "#444" },
-          hovertemplate: crit.map((c) => `order ${c.order}, mode ${c.mode}: ${fmt(c.speed_rpm)} rpm<extra></extra>`),
-        });
-        for (const c of crit) shapes.push({ type: "line", xref: "x", yref: "paper", x0: c.speed_rpm, x1: c.speed_rpm, y0: 0, y1: 1, line: { color: "#999", width: 1, dash: "dot" } });
+      const lo = s.speed_rpm[0];
+      const hi = s.speed_rpm.at(-1);
+      const crit = criticalSpeeds(part).filter((c) => c.speed_rpm >= lo && c.speed_rpm <= hi)
+        .sort((a, b) => (b.order_amplitude_nm ?? 0) - (a.order_amplitude_nm ?? 0)).slice(0, LABELLED_CRITICAL);
+      for (const c of crit) {
+        shapes.push({ type: "line", xref: "x", yref: "paper", x0: c.speed_rpm, x1: c.speed_rpm, y0: 0, y1: 1, line: { color: "#888", width: 1, dash: "dot" } });
+        annotations.push({ x: c.speed_rpm, y: 1, xref: "x", yref: "paper", yanchor: "bottom", showarrow: false, text: `${fmt(c.order, 3)}`,
+          font: { size: 10, color: "#555" }, hovertext: `order ${c.order}, mode ${c.mode}: ${fmt(c.speed_rpm)} rpm` });
       }
     }
   }
   const def = OTHER_PLOTS[0];
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Speed sweep to see the response against speed");
   layout.shapes = shapes;
+  layout.annotations.push(...annotations);
+  if (annotations.length) layout.margin.t = 20;
   return [traces, layout];
 }
 
 function campbellFigure(runs, options) {
   const traces = [];
   let range = [options.speed_from_rpm ?? 1000, options.speed_to_rpm ?? 7000];
-  const orders = new Set();
-  let freqs = [];
-  let crit = [];
-  let tag = "";
-  for (const run of runs) {
-    for (const part of splitResult(run.result)) {
-      const f = naturalFrequencies(part);
-      if (!f.length) continue;
-      freqs = f;
-      tag = run.tag;
-      if (Array.isArray(part.series.speed_rpm) && part.series.speed_rpm.length) {
-        range = [Math.min(...part.series.speed_rpm), Math.max(...part.series.speed_rpm)];
-      }
-      crit = criticalSpeeds(part);
-      crit.forEach((c) => orders.add(c.order));
-    }
-  }
-  if (freqs.length) {
-    if (!orders.size) for (let k = 0.5; k <= 6; k += 0.5) orders.add(k);
-    const fmax = Math.max(...freqs) * 1.3;
-    for (const k of [...orders].sort((a, b) => a - b)) {
-      const x1 = Math.min(range[1], (fmax * 60) / k);
-      traces.push({ type: "scatter", mode: "lines", name: `order ${fmt(k, 3)}`, x: [range[0], x1], y: [(k * range[0]) / 60, (k * x1) / 60],
-        line: { color: "#aaa", width: 1, dash: "dot" }, showlegend: false, hovertemplate: `order ${fmt(k, 3)}<extra></extra>` });
-    }
-    freqs.forEach((f, j) => traces.push({ type: "scatter", mode: "lines", name: `mode ${j + 1}: ${fmt(f)} Hz · ${tag}`, x: range, y: [f, f],
-      line: { color: PALETTE[j % PALETTE.length], width: 2 } }));
+  let fmax = 0;
+  // The latest run that holds natural frequencies wins (one Campbell diagram at a time).
+  const part = runs.flatMap((run) => splitResult(run.result).map((p) => ({ ...p, run }))).filter((p) => naturalFrequencies(p).length).at(-1);
+  if (part) {
+    const s = part.series;
+    const freqs = naturalFrequencies(part);
+    fmax = Math.max(...freqs) * 1.25;
+    const speeds = Array.isArray(s.speed_rpm) && s.speed_rpm.length ? s.speed_rpm : null;
+    if (speeds) range = [speeds[0], speeds.at(-1)];
+    const orders = Array.isArray(part.scalars.orders) ? part.scalars.orders : Array.from({ length: 24 }, (_, k) => 0.5 * (k + 1));
+    orders.forEach((k, j) => {
+      const y = speeds && Array.isArray(s.campbell_order_frequency_hz?.[j]) ? s.campbell_order_frequency_hz[j] : null;
+      const x = y ? speeds : range;
+      traces.push({ type: "scatter", mode: "lines", name: `order ${fmt(k, 3)}`, x: f64(x), y: f64(y ?? range.map((n) => (k * n) / 60)),
+        line: { color: Number.isInteger(k) ? "#999" : "#ccc", width: 1 }, showlegend: false, hovertemplate: `order ${fmt(k, 3)}<extra></extra>` });
+    });
+    freqs.forEach((f, j) => {
+      const y = speeds && Array.isArray(s.campbell_natural_frequency_hz?.[j]) ? s.campbell_natural_frequency_hz[j] : null;
+      traces.push({ type: "scatter", mode: "lines", name: `mode ${j + 1}: ${fmt(f)} Hz`, x: f64(y ? speeds : range), y: f64(y ?? [f, f]),
+        line: { color: PALETTE[j % PALETTE.length], width: 2.5 } });
+    });
+    const crit = criticalSpeeds(part).filter((c) => c.speed_rpm >= range[0] && c.speed_rpm <= range[1]);
     if (crit.length) {
-      traces.push({ type: "scatter", mode: "markers", name: "critical speeds", x: crit.map((c) => c.speed_rpm), y: crit.map((c) => (c.order * c.speed_rpm) / 60),
-        marker: { size: 8, color: "#000", symbol: "circle-open" }, hovertemplate: crit.map((c) => `order ${c.order}, mode ${c.mode}: ${fmt(c.speed_rpm)} rpm<extra></extra>`) });
+      traces.push({ type: "scatter", mode: "markers", name: "critical speeds", x: crit.map((c) => c.speed_rpm), y: crit.map((c) => c.frequency_hz ?? (c.order * c.speed_rpm) / 60),
+        marker: { size: 7, color: "#000", symbol: "circle-open" }, hovertext: crit.map((c) => `order ${c.order}, mode ${c.mode}: ${fmt(c.speed_rpm)} rpm`), hoverinfo: "text" });
     }
   }
   const def = OTHER_PLOTS[1];
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Frequency or Speed sweep for natural frequencies");
   layout.xaxis.range = range;
+  if (fmax) layout.yaxis.range = [0, fmax];
   return [traces, layout];
 }
 
 function modesFigure(runs) {
   const traces = [];
-  for (const run of runs) {
-    for (const part of splitResult(run.result)) {
-      const shapes = modeShapes(part);
-      const f = naturalFrequencies(part);
-      shapes.forEach((shape, j) => {
-        const label = f[j] !== undefined ? `${fmt(f[j])} Hz` : `mode ${j + 1}`;
-        traces.push({ type: "scatter", mode: "lines+markers", name: `mode ${j + 1} (${label}) · ${run.tag}`,
-          x: shape.map((_, i) => `inertia ${i + 1}`), y: f64(shape), line: { color: PALETTE[j % PALETTE.length], dash: DASHES[run.dash % DASHES.length] } });
-      });
-    }
+  const part = runs.flatMap((run) => splitResult(run.result).map((p) => ({ ...p, run }))).filter((p) => modeShapes(p).length).at(-1);
+  if (part) {
+    const f = naturalFrequencies(part);
+    const names = Array.isArray(part.scalars.dof_names) ? part.scalars.dof_names : null;
+    modeShapes(part).forEach((shape, j) => {
+      traces.push({ type: "scatter", mode: "lines+markers", name: `mode ${j + 1}: ${f[j] !== undefined ? `${fmt(f[j])} Hz` : ""}`,
+        x: shape.map((_, i) => names?.[i] ?? `inertia ${i + 1}`), y: f64(shape), line: { color: PALETTE[j % PALETTE.length] } });
+    });
   }
   const def = OTHER_PLOTS[2];
   return [traces, baseLayout(def.x, def.y, traces.length ? "" : "Run Frequency to see the mode shapes")];
@@ -199,24 +202,55 @@ function modesFigure(runs) {
 
 function pistonFigure(runs, cycleDeg) {
   const traces = [];
-  for (const run of runs) {
-    const part = splitResult(run.result).find((p) => Array.isArray(p.series.cylinders) && p.series.cylinders.length);
-    if (!part) continue;
+  const found = runs.flatMap((run) => splitResult(run.result).map((p) => ({ part: p, run })))
+    .filter(({ part }) => Array.isArray(part.series.cylinders) && part.series.cylinders.some((c) => Array.isArray(c.piston_travel_m))).at(-1);
+  if (found) {
+    const { part, run } = found;
     part.series.cylinders.forEach((cyl, i) => {
       if (!Array.isArray(cyl.piston_travel_m) || cyl.piston_travel_m.length !== seriesLen(part.series)) return;
-      traces.push(line(part, run, part.series.shaft_deg, cyl.piston_travel_m.map((v) => v * 1000), ` cylinder ${i + 1}`, { color: PALETTE[i % PALETTE.length] }));
+      const t = line(part, run, part.series.shaft_deg, cyl.piston_travel_m.map((v) => v * 1000), ` cylinder ${i + 1}`, { color: PALETTE[i % PALETTE.length] });
+      t.name = `cylinder ${i + 1}`;
+      t.line.dash = "solid";
+      traces.push(t);
     });
   }
   return [traces, angleLayout(OTHER_PLOTS[3].y, cycleDeg, traces.length ? "" : "Run a model to see piston travel")];
 }
 
+/**
+ * The shared legend of the four shaft-angle plots: one entry per (model, run) drawn, a line sample
+ * in the model's colour and the run's dash. Plotly's own legends would take half of each small plot.
+ */
+function renderAngleLegend(el, traces) {
+  const seen = new Map();
+  for (const list of Object.values(traces)) for (const t of list) if (!seen.has(t.meta.key)) seen.set(t.meta.key, t.meta);
+  const dashArray = { solid: "", dash: "6 3", dot: "2 3", dashdot: "6 3 2 3", longdash: "10 4", longdashdot: "10 4 2 4" };
+  el.replaceChildren(...[...seen.values()].map((m) => {
+    const item = document.createElement("span");
+    item.className = "legend-item";
+    item.innerHTML = `<svg width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="27" y2="5" stroke="${m.color}" stroke-width="2.2" stroke-dasharray="${dashArray[m.dash] ?? ""}"/></svg>`;
+    item.append(document.createTextNode(m.key));
+    return item;
+  }));
+  if (seen.size) {
+    const note = document.createElement("span");
+    note.className = "legend-note";
+    note.textContent = "Faint: horizontal free force; lighter: sections further from the flywheel.";
+    el.append(note);
+  }
+}
+
 /** Draw every result plot from the visible runs. */
-export function drawResults(runs, { section = "1", sweepSection = "all", options = {}, cycleDeg = 720 } = {}) {
+export function drawResults(runs, { section = "1", sweepSection = "all", options = {}, cycleDeg = 720, legendEl = null } = {}) {
   const traces = angleTraces(runs, section);
   for (const p of ANGLE_PLOTS) {
     const empty = traces[p.id].length ? "" : p.id === "plot-section" ? "Run MBS, Frequency or Compare for section moments" : "Run Kinetostatic, MBS or Compare";
-    globalThis.Plotly.react(p.id, traces[p.id], angleLayout(p.y, cycleDeg, empty), CONFIG);
+    const layout = angleLayout(p.y, cycleDeg, empty);
+    layout.showlegend = false;
+    layout.margin.t = 10;
+    globalThis.Plotly.react(p.id, traces[p.id], layout, CONFIG);
   }
+  if (legendEl) renderAngleLegend(legendEl, traces);
   globalThis.Plotly.react("plot-sweep", ...sweepFigure(runs, sweepSection), CONFIG);
   globalThis.Plotly.react("plot-campbell", ...campbellFigure(runs, options), CONFIG);
   globalThis.Plotly.react("plot-modes", ...modesFigure(runs), CONFIG);

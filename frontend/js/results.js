@@ -13,13 +13,14 @@ export function splitResult(result) {
   const parts = [];
   const shared = result.series?.shaft_deg ?? result.shaft_deg ?? result.grid?.shaft_deg;
   for (const model of CURVE_MODELS) {
-    for (const holder of [result.models, result.results, result.curves, result.series]) {
+    // Known layout (engines/compare.py): series.models.<model> curves, scalars.<model> numbers.
+    for (const holder of [result.series?.models, result.models, result.results, result.curves, result.series]) {
       let found = null;
       if (Array.isArray(holder)) found = holder.find((x) => x?.model === model);
       else if (isObj(holder) && isObj(holder[model])) found = holder[model];
       if (!found) continue;
       const series = isObj(found.series) ? found.series : isSeriesLike(found) ? found : {};
-      const scalars = isObj(found.scalars) ? found.scalars : {};
+      const scalars = isObj(found.scalars) ? found.scalars : isObj(result.scalars?.[model]) ? result.scalars[model] : {};
       if (!series.shaft_deg && shared) parts.push({ model, series: { shaft_deg: shared, ...series }, scalars });
       else parts.push({ model, series, scalars });
       break;

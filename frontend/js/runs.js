@@ -9,10 +9,27 @@ const POLL_MS = 250; // Interval between status polls of a running job.
 const DONE = new Set(["succeeded", "failed", "cancelled"]);
 const MAX_OPTION_RETRIES = 8; // Options a model rejects are dropped one by one, at most this many.
 
-/** The short tag that tells runs apart: "J_F=1 kg m² · 4000 rpm". */
+/** The full tag of a run: "J_F=1 kg m² · 4000 rpm". */
 export function runTag(spec) {
   const jf = spec.flywheel?.inertia_kgm2;
   return `J_F=${fmt(jf ?? 0)} kg m² · ${fmt(spec.speed_rpm)} rpm`;
+}
+
+/**
+ * Short tags for the plot legends: the flywheel inertia always, and the speed, engine name and a
+ * repeat number only when the shown runs differ in them ("J_F=1 kg m²", "J_F=0 kg m² · 2000 rpm").
+ */
+export function legendTags(runs) {
+  const differ = (get) => new Set(runs.map(get)).size > 1;
+  const speed = differ((r) => r.spec.speed_rpm);
+  const name = differ((r) => r.spec.name ?? "");
+  return new Map(runs.map((r) => {
+    const parts = [`J_F=${fmt(r.spec.flywheel?.inertia_kgm2 ?? 0)} kg m²`];
+    if (speed) parts.push(`${fmt(r.spec.speed_rpm)} rpm`);
+    if (name && r.spec.name) parts.push(r.spec.name.slice(0, 24));
+    if (r.repeat > 1) parts.push(`(${r.repeat})`);
+    return [r.key, parts.join(" · ")];
+  }));
 }
 
 export class Runs {
@@ -24,8 +41,11 @@ export class Runs {
     this.onProgress = onProgress;
   }
 
+  /** The runs to draw, each with `tag` shortened to what tells the shown runs apart. */
   visible() {
-    return this.runs.filter((r) => r.visible && r.result);
+    const shown = this.runs.filter((r) => r.visible && r.result);
+    const tags = legendTags(shown);
+    return shown.map((r) => ({ ...r, tag: tags.get(r.key) }));
   }
 
   active() {
@@ -39,7 +59,7 @@ export class Runs {
     const same = this.runs.filter((r) => r.baseName === base).length;
     const run = {
       key: `run${++this.counter}`, model, baseName: base, name: same ? `${base} (${same + 1})` : base,
-      tag: same ? `${tag} (${same + 1})` : tag, dash: this.runs.length, status: "submitting", progress: 0,
+      tag: same ? `${tag} (${same + 1})` : tag, repeat: same + 1, dash: this.runs.length, status: "submitting", progress: 0,
       message: "", jobId: null, result: null, visible: true, spec: structuredClone(spec), options: { ...options }, dropped: [],
     };
     this.runs.push(run);
@@ -118,6 +138,7 @@ export class Runs {
     const row = this.listEl.querySelector(`[data-run="${run.key}"]`);
     if (!row) return this.render();
     row.querySelector(".status").textContent = statusText(run);
+    row.querySelector(".status").title = statusText(run);
     row.dataset.status = run.status;
   }
 
@@ -145,6 +166,7 @@ export class Runs {
           <button type="button" class="icon" data-act="remove" aria-label="Remove ${escapeHtml(run.name)}" title="Remove run">×</button>
         </span>`;
       li.querySelector(".status").textContent = statusText(run);
+      li.querySelector(".status").title = statusText(run);
       li.querySelector("input").addEventListener("change", (e) => {
         run.visible = e.target.checked;
         this.onChange();

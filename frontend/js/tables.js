@@ -5,7 +5,15 @@ import { derivedDisplay, fmt } from "./units.js";
 /** Fill the <dl> with the derived quantities (SI names converted to display units). */
 export function renderDerived(dl, derived) {
   dl.replaceChildren();
+  const flat = [];
   for (const [name, value] of Object.entries(derived ?? {})) {
+    // Nested values ({per_cylinder, total}) become one line each, the unit suffix kept at the end.
+    if (value && typeof value === "object" && !Array.isArray(value)) {
+      const m = name.match(/^(.*?)(_[a-z0-9]+)$/);
+      for (const [sub, v] of Object.entries(value)) flat.push([m ? `${m[1]}_${sub}${m[2]}` : `${name}_${sub}`, v, name]);
+    } else flat.push([name, value, name]);
+  }
+  for (const [name, value, key] of flat) {
     if (value === null || value === undefined) continue;
     const { label, unit, text } = derivedDisplay(name, value);
     const dt = document.createElement("dt");
@@ -13,21 +21,34 @@ export function renderDerived(dl, derived) {
     const dd = document.createElement("dd");
     dd.textContent = text;
     dd.dataset.name = name;
+    dd.dataset.key = key;
     dl.append(dt, dd);
   }
 }
 
 const HEADINGS = {
   quantity: "Quantity",
-  relative_difference: "Max. difference / MBS amplitude",
-  relative: "Max. difference / MBS amplitude",
+  reference: "MBS against",
+  relative_difference: "Max. |difference| / MBS amplitude",
   angle_deg: "at shaft angle [°]",
-  shaft_deg: "at shaft angle [°]",
-  mbs: "MBS",
-  kinetostatic: "kinetostatic",
-  mbs_value: "MBS",
-  kinetostatic_value: "kinetostatic",
+  mbs_value: "MBS there",
+  reference_value: "reference there",
+  mbs_amplitude: "MBS amplitude",
 };
+
+// Quantity names of the result contract -> label with unit.
+const QUANTITIES = {
+  omega_rad_s: "Angular velocity ω₁ [rad/s]",
+  free_force_vertical_n: "Vertical free force [N]",
+  free_force_horizontal_n: "Horizontal free force [N]",
+  torque_nm: "Torque [Nm]",
+};
+
+function quantityLabel(name) {
+  const section = String(name).match(/^section_moment_nm\[(\d+)\]$/);
+  if (section) return `Section ${section[1]} moment [Nm]`;
+  return QUANTITIES[name] ?? String(name).replaceAll("_", " ");
+}
 
 /** The difference rows as a table; columns are the union of the row keys, in first-seen order. */
 export function renderDifferences(container, rows, title) {
@@ -63,6 +84,10 @@ export function renderDifferences(container, rows, title) {
       if (typeof v === "number") {
         td.className = "num";
         td.textContent = /relative|ratio/.test(c) && Math.abs(v) <= 10 ? `${fmt(100 * v, 3)} %` : fmt(v);
+      } else if (c === "quantity") {
+        td.textContent = quantityLabel(v);
+      } else if (v === null && c === "relative_difference") {
+        td.textContent = "– (no MBS amplitude)";
       } else {
         td.textContent = v === null || v === undefined ? "–" : typeof v === "object" ? JSON.stringify(v) : String(v).replaceAll("_", " ");
       }

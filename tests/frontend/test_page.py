@@ -1,0 +1,133 @@
+"""The design page in headless Chromium against a real ``cranksim serve`` (issue 8).
+
+Load the page with the default preset, get a field error next to the rod-length field, run the
+models, read the Plotly traces back from the plot divs, check a shared link reproduces the set-up,
+and save screenshots for a person to look at (SCREENSHOT_DIR, default /tmp).
+"""
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+SCREENSHOT_DIR = Path(os.environ.get("CRANKSIM_SCREENSHOT_DIR", "/tmp"))  # Where the screenshots go.
+JOB_TIMEOUT_MS = 60_000  # Longest wait for one job in the browser.
+PLOTLY_VERSION = "3.7.0"  # The pinned Plotly.js in frontend/vendor (from the Python plotly package).
+FRONTEND = Path(__file__).resolve().parents[2] / "frontend"
+
+
+def traces(page, plot_id):
+    """`[{name, n}]` of the traces drawn in one Plotly div."""
+    return page.evaluate(
+        "id => (document.getElementById(id).data || []).map(t => ({name: t.name, n: t.y ? t.y.length : 0,"
+        " y: t.y ? Array.from(t.y).slice(0, 2000) : []}))", plot_id)
+
+
+def models(page):
+    return page.evaluate("() => [...document.querySelectorAll('[data-model]')].filter(b => !b.disabled)"
+                         ".map(b => b.dataset.model)")
+
+
+def run_model(page, button_label, model):
+    """Click a run button and wait until that run is finished; return its run-list row text."""
+    before = page.locator("#run-list li[data-status]").count()
+    page.get_by_role("button", name=button_label, exact=True).click()
+    row = page.locator("#run-list li[data-status]").nth(before)
+    row.wait_for()
+    page.wait_for_function(
+        "i => { const li = document.querySelectorAll('#run-list li[data-status]')[i];"
+        " return li && ['succeeded', 'failed', 'cancelled'].includes(li.dataset.status); }",
+        arg=before, timeout=JOB_TIMEOUT_MS)
+    assert row.get_attribute("data-status") == "succeeded", f"{model}: {row.inner_text()}"
+    return row.inner_text()
+
+
+def test_pinned_plotly_is_the_python_package_copy():
+    import plotly
+
+    vendored = FRONTEND / "vendor" / f"plotly-{PLOTLY_VERSION}.min.js"
+    assert vendored.exists(), "frontend/vendor must hold the pinned plotly.js"
+    assert f"plotly.js v{PLOTLY_VERSION}" in vendored.read_text(encoding="utf-8")[:200]
+    assert f"vendor/plotly-{PLOTLY_VERSION}.min.js" in (FRONTEND / "index.html").read_text(encoding="utf-8")
+    shipped = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+    if shipped.exists() and f"v{PLOTLY_VERSION}" not in shipped.read_text(encoding="utf-8")[:200]:
+        pytest.fail(f"the plotly package now ships another plotly.js; copy it to frontend/vendor "
+                    f"under its version and update index.html ({shipped})")
+
+
+def test_design_page(page, server_url):
+    offsite = []
+    page.on("request", lambda req: None if req.url.startswith((server_url, "data:", "blob:")) else offsite.append(req.url))
+    page.goto("/")
+    page.wait_for_selector("body[data-ready=true]")
+
+    # The default preset is loaded and valid; derived values are shown.
+    assert page.locator("#preset").input_value() == "thesis-2cyl-gas"
+    rod = page.get_by_label("Rod length l [mm]")
+    assert rod.input_value() == "150"
+    assert page.get_by_label("Speed n [rpm]").input_value() == "4000"
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    assert page.locator('#derived dd[data-name="rod_ratio"]').inner_text() == "0.3"
+
+    # A rod shorter than the crank: the API's error shows next to the rod-length field.
+    rod.fill("30")
+    page.wait_for_selector("#validation-status[data-state=invalid]")
+    assert rod.get_attribute("aria-invalid") == "true"
+    error = page.locator(f"#{rod.get_attribute('aria-describedby')}")
+    assert re.search(r"must exceed", error.inner_text())
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_error.png"))
+    rod.fill("150")
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    assert error.inner_text() == ""
+
+    # Kinetostatic: traces on the shaft-angle grid with the model in their names.
+    available = models(page)
+    assert "kinetostatic" in available
+    run_model(page, "Kinetostatic", "kinetostatic")
+    page.wait_for_function("() => (document.getElementById('plot-torque').data || []).length > 0")
+    for plot in ("plot-omega", "plot-force", "plot-torque"):
+        kin = [t for t in traces(page, plot) if "kinetostatic" in t["name"]]
+        assert kin and all(t["n"] == 1440 for t in kin), (plot, kin)
+    assert [t["name"] for t in traces(page, "plot-torque")] == ["kinetostatic · J_F=1 kg m²"]
+    assert len(traces(page, "plot-piston")) == 2  # one per cylinder
+
+    if "mbs" in available:
+        # MBS with J_F = 1 overlaid on the kinetostatic curves, then J_F = 0: the MBS speed curve changes.
+        run_model(page, "MBS", "mbs")
+        for plot in ("plot-omega", "plot-force", "plot-torque", "plot-section"):
+            names = [t["name"] for t in traces(page, plot)]
+            assert any(n.startswith("MBS") for n in names), (plot, names)
+        page.get_by_label("Flywheel inertia J_F [kg m²]").fill("0")
+        page.wait_for_selector("#validation-status[data-state=valid]")
+        run_model(page, "MBS", "mbs")
+        omega = {t["name"]: t["y"] for t in traces(page, "plot-omega") if t["name"].startswith("MBS")}
+        big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]
+        assert len(big) == len(small) and max(abs(a - b) for a, b in zip(big, small, strict=True)) > 1.0
+
+    if "compare" in available:
+        run_model(page, "Compare", "compare")
+        names = [t["name"] for t in traces(page, "plot-torque")]
+        assert any("MBS" in n for n in names) and any("kinetostatic" in n for n in names)
+        page.wait_for_selector("#diff-table td.num")
+
+    if "frequency-sweep" in available:
+        page.get_by_label("Sweep step [rpm]").fill("50")
+        run_model(page, "Speed sweep", "frequency-sweep")
+        assert traces(page, "plot-sweep") and traces(page, "plot-campbell")
+
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page.png"))
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_full.png"), full_page=True)
+
+    # The URL holds the set-up: a new page with that link shows the same flywheel inertia.
+    link = page.url
+    assert "#setup=" in link
+    other = page.context.new_page()
+    other.goto(link)
+    other.wait_for_selector("body[data-ready=true]")
+    expected = "0" if "mbs" in available else "1"
+    assert other.get_by_label("Flywheel inertia J_F [kg m²]").input_value() == expected
+    other.close()
+    assert not offsite, f"the page must work offline, but it fetched {offsite[:3]}"
