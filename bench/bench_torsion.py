@@ -59,7 +59,7 @@ def main():
     gas.default_tables.cache_clear()
     cold_ms = best_ms(lambda: run_frequency_sweep(spec, OPTIONS), 1, repeat=1)
     result = run_frequency_sweep(spec, OPTIONS)
-    warm_ms = best_ms(lambda: run_frequency_sweep(spec, OPTIONS), 10)
+    warm_ms = best_ms(lambda: run_frequency_sweep(spec, OPTIONS), 1, repeat=50)  # best single run: robust to load
     reference = np.array(result.series["section_moment_amplitude_nm"]).T
     batched = per_speed_baseline(spec, speeds, OPTIONS.harmonics, per_harmonic=False)
     assert np.allclose(batched, reference, rtol=1e-9), "baseline disagrees with the sweep"
