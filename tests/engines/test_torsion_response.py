@@ -192,8 +192,17 @@ def test_cli(tmp_path, capsys):
     assert "options.static_moments" in capsys.readouterr().err
 
 
-@pytest.mark.skip(reason="waits for the cranktrain MBS (engines.cranktrain_mbs, another issue)")
 def test_agreement_with_mbs_thesis_5_4_2():
-    """Issue 6: section moment of thesis-2cyl-gas, J_F = 1, within 3 % rms of the MBS amplitude with order 0
-    included and Frahme on. To write when ``run_model("mbs", ...)`` returns ``section_moment_nm`` on the
-    shaft grid of the last settled cycle: compare ``rms(T_freq - T_mbs) / rms(T_mbs) < 0.03``."""
+    """Issue 6 / thesis 5.4.2: section moment of thesis-2cyl-gas, J_F = 1, order 0 included and Frahme on,
+    within 3 % rms of the MBS amplitude. The remaining difference is the frequency model's linearisation
+    (Frahme's constant inertia, constant-speed excitation) — cause E of Table 14."""
+    from engines.cranktrain_mbs import MbsOptions, run_mbs
+
+    spec = thesis_2cyl_gas()
+    mbs = run_mbs(spec, MbsOptions(steps_per_rev=400, settle_cycles=2))
+    assert mbs.ok, mbs.message
+    freq = run_frequency(spec, FrequencyOptions(step_deg=360 / 400))
+    t_mbs = np.asarray(mbs.series["section_moment_nm"][0])
+    t_freq = np.asarray(freq.series["section_moment_nm"][0])
+    amplitude = 0.5 * np.ptp(t_mbs)
+    assert np.sqrt(np.mean((t_freq - t_mbs) ** 2)) / amplitude < 0.03
