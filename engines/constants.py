@@ -9,6 +9,7 @@ CYCLE_DEG = {"four_stroke": 720.0, "two_stroke": 360.0}  # Shaft angle of one wo
 LOAD_KINDS = ("mean_gas", "constant", "damping", "none")  # Load moment on crank 1.
 GAS_KINDS = ("none", "default", "table")  # Source of the cylinder pressure.
 STATIC_MOMENTS = ("include", "exclude")  # Order-0 handling in the frequency-domain model.
+INERTIA_MODELS = ("frahme", "exact_mean", "crank_only")  # Crank inertia of the equivalent torsional model.
 RESULT_FORMATS = ("json", "csv")  # Output formats of a result.
 
 MAX_CYLINDERS = 24  # Largest engine the description accepts.

@@ -31,10 +31,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from engines.constants import INERTIA_MODELS
 from engines.description import Cranktrain
 from engines.kinematics import slider_crank
 
-INERTIA_MODELS = ("frahme", "exact_mean", "crank_only")  # Legal values of the option inertia_model.
 RIGID_BODY_TOL = 1e-8  # An undamped eigenvalue w^2 below this fraction of the largest is a rigid-body mode.
 OSCILLATORY_TOL = 1e-9  # A damped eigenvalue with |Im| below this fraction of the largest |lambda| is real.
 RIGID_LAMBDA_TOL = 1e-6  # A damped eigenvalue with |lambda| below this fraction of the largest is rigid-body
