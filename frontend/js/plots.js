@@ -15,6 +15,7 @@ export const MODEL_STYLE = {
   "frequency-sweep": { label: "frequency sweep", color: "#9467bd" },
   compare: { label: "Compare", color: "#555555" },
 };
+const DRAW_ORDER = ["kinetostatic", "analytic", "frequency", "frequency-sweep", "mbs-runup", "mbs", "compare"];
 const DASHES = ["solid", "dash", "dot", "dashdot", "longdash", "longdashdot"];
 const PALETTE = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666"];
 const CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["select2d", "lasso2d"] };
@@ -79,36 +80,38 @@ function line(part, run, x, y, suffix = "", extra = {}) {
 /** Traces of the four shaft-angle plots for the visible runs: `{plotId: [trace]}`. */
 export function angleTraces(runs, section) {
   const out = Object.fromEntries(ANGLE_PLOTS.map((p) => [p.id, []]));
-  for (const run of runs) {
-    for (const part of splitResult(run.result)) {
-      const s = part.series;
-      const n = seriesLen(s);
-      if (!n) continue;
-      const x = s.shaft_deg;
-      if (Array.isArray(s.omega_rad_s) && s.omega_rad_s.length === n) out["plot-omega"].push(line(part, run, x, s.omega_rad_s));
-      else if (Number.isFinite(part.scalars.omega_rad_s) && part.model === "kinetostatic") {
-        out["plot-omega"].push(line(part, run, x, new Array(n).fill(part.scalars.omega_rad_s)));
-      }
-      if (s.free_force_vertical_n?.length === n) out["plot-force"].push(line(part, run, x, s.free_force_vertical_n, " vertical"));
-      if (s.free_force_horizontal_n?.length === n && s.free_force_horizontal_n.some((v) => Math.abs(v) > 1e-9)) {
-        out["plot-force"].push(line(part, run, x, s.free_force_horizontal_n, " horizontal", { opacity: 0.55 }));
-      }
-      if (s.torque_nm?.length === n) out["plot-torque"].push(line(part, run, x, s.torque_nm));
-      if (Array.isArray(s.section_moment_nm)) {
-        s.section_moment_nm.forEach((arr, k) => {
-          if (!Array.isArray(arr) || arr.length !== n) return;
-          if (section !== "all" && Number(section) !== k + 1) return;
-          const many = s.section_moment_nm.length > 1;
-          out["plot-section"].push(line(part, run, x, arr, ` section ${k + 1}`,
-            { opacity: section === "all" && many ? 1 - 0.6 * k / (s.section_moment_nm.length - 1 || 1) : 1 }));
-        });
-      }
+  // MBS drawn last, on top: it is the curve the others are read against.
+  const pairs = runs.flatMap((run) => splitResult(run.result).map((part) => [run, part]));
+  pairs.sort((a, b) => DRAW_ORDER.indexOf(a[1].model) - DRAW_ORDER.indexOf(b[1].model));
+  for (const [run, part] of pairs) {
+    const s = part.series;
+    const n = seriesLen(s);
+    if (!n) continue;
+    const x = s.shaft_deg;
+    if (Array.isArray(s.omega_rad_s) && s.omega_rad_s.length === n) out["plot-omega"].push(line(part, run, x, s.omega_rad_s));
+    else if (Number.isFinite(part.scalars.omega_rad_s) && part.model === "kinetostatic") {
+      out["plot-omega"].push(line(part, run, x, new Array(n).fill(part.scalars.omega_rad_s)));
+    }
+    if (s.free_force_vertical_n?.length === n) out["plot-force"].push(line(part, run, x, s.free_force_vertical_n, " vertical"));
+    if (s.free_force_horizontal_n?.length === n && s.free_force_horizontal_n.some((v) => Math.abs(v) > 1e-9)) {
+      out["plot-force"].push(line(part, run, x, s.free_force_horizontal_n, " horizontal", { opacity: 0.55 }));
+    }
+    if (s.torque_nm?.length === n) out["plot-torque"].push(line(part, run, x, s.torque_nm));
+    if (Array.isArray(s.section_moment_nm)) {
+      s.section_moment_nm.forEach((arr, k) => {
+        if (!Array.isArray(arr) || arr.length !== n) return;
+        if (section !== "all" && Number(section) !== k + 1) return;
+        const many = s.section_moment_nm.length > 1;
+        out["plot-section"].push(line(part, run, x, arr, ` section ${k + 1}`,
+          { opacity: section === "all" && many ? 1 - 0.6 * k / (s.section_moment_nm.length - 1 || 1) : 1 }));
+      });
     }
   }
   return out;
 }
 
 const LABELLED_CRITICAL = 8; // Critical speeds marked in the sweep plot (the strongest orders).
+const CRITICAL_SPACING = 0.035; // Smallest distance between two marked critical speeds, fraction of the range.
 
 function sweepFigure(runs, section) {
   const traces = [];
@@ -131,8 +134,13 @@ function sweepFigure(runs, section) {
       });
       const lo = s.speed_rpm[0];
       const hi = s.speed_rpm.at(-1);
-      const crit = criticalSpeeds(part).filter((c) => c.speed_rpm >= lo && c.speed_rpm <= hi)
-        .sort((a, b) => (b.order_amplitude_nm ?? 0) - (a.order_amplitude_nm ?? 0)).slice(0, LABELLED_CRITICAL);
+      // The strongest critical speeds, no two closer than CRITICAL_SPACING of the range (labels stay legible).
+      const crit = [];
+      for (const c of criticalSpeeds(part).filter((c) => c.speed_rpm >= lo && c.speed_rpm <= hi)
+        .sort((a, b) => (b.order_amplitude_nm ?? 0) - (a.order_amplitude_nm ?? 0))) {
+        if (crit.length >= LABELLED_CRITICAL) break;
+        if (crit.every((d) => Math.abs(d.speed_rpm - c.speed_rpm) > CRITICAL_SPACING * (hi - lo))) crit.push(c);
+      }
       for (const c of crit) {
         shapes.push({ type: "line", xref: "x", yref: "paper", x0: c.speed_rpm, x1: c.speed_rpm, y0: 0, y1: 1, line: { color: "#888", width: 1, dash: "dot" } });
         annotations.push({ x: c.speed_rpm, y: 1, xref: "x", yref: "paper", yanchor: "bottom", showarrow: false, text: `${fmt(c.order, 3)}`,
@@ -144,7 +152,11 @@ function sweepFigure(runs, section) {
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Speed sweep to see the response against speed");
   layout.shapes = shapes;
   layout.annotations.push(...annotations);
-  if (annotations.length) layout.margin.t = 20;
+  if (annotations.length) {
+    layout.margin.t = 20;
+    traces.push({ type: "scatter", mode: "lines", name: "critical speed (label: order)", x: [null], y: [null], hoverinfo: "skip",
+      line: { color: "#888", width: 1, dash: "dot" } });
+  }
   return [traces, layout];
 }
 

@@ -45,7 +45,12 @@ export class Runs {
   visible() {
     const shown = this.runs.filter((r) => r.visible && r.result);
     const tags = legendTags(shown);
-    return shown.map((r) => ({ ...r, tag: tags.get(r.key) }));
+    const dashOf = new Map(); // one dash per set-up: colour tells the model, dash the set-up
+    return shown.map((r) => {
+      const tag = tags.get(r.key);
+      if (!dashOf.has(tag)) dashOf.set(tag, dashOf.size);
+      return { ...r, tag, dash: dashOf.get(tag) };
+    });
   }
 
   active() {

@@ -39,6 +39,7 @@ const DERIVED_SUFFIXES = [
   ["_hz", "Hz", 1],
   ["_pa", "bar", 1e-5],
   ["_rad_s", "rad/s", 1],
+  ["_kg", "kg", 1],
   ["_n", "N", 1],
   ["_m", "mm", 1e3],
   ["_s", "s", 1],

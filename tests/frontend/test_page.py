@@ -94,32 +94,51 @@ def test_design_page(page, server_url):
     assert [t["name"] for t in traces(page, "plot-torque")] == ["kinetostatic · J_F=1 kg m²"]
     assert len(traces(page, "plot-piston")) == 2  # one per cylinder
 
-    if "mbs" in available:
-        # MBS with J_F = 1 overlaid on the kinetostatic curves, then J_F = 0: the MBS speed curve changes.
-        run_model(page, "MBS", "mbs")
+    # MBS beside kinetostatic (through Compare when the server has it), J_F = 1 and then J_F = 0.
+    mbs_button, mbs_model = ("Compare", "compare") if "compare" in available else ("MBS", "mbs")
+    if mbs_model in available:
+        run_model(page, mbs_button, mbs_model)
         for plot in ("plot-omega", "plot-force", "plot-torque", "plot-section"):
-            names = [t["name"] for t in traces(page, plot)]
-            assert any(n.startswith("MBS") for n in names), (plot, names)
+            drawn = traces(page, plot)
+            mbs = [t for t in drawn if t["name"].startswith("MBS")]
+            assert mbs and len({t["n"] for t in mbs}) == 1 and mbs[0]["n"] >= 360, (plot, [t["name"] for t in drawn])
+            if plot != "plot-section":
+                kin = [t for t in drawn if t["name"].startswith("kinetostatic")]
+                assert kin and kin[-1]["n"] in (1440, mbs[0]["n"]), (plot, [t["name"] for t in drawn])
+        if mbs_model == "compare":
+            assert any(t["name"].startswith("analytic") for t in traces(page, "plot-omega"))
+            cells = page.locator("#diff-table td.num")
+            assert cells.count() >= 4
+            assert all(re.fullmatch(r"-?[\d.]+(e[+-]?\d+)?( %)?", c) for c in cells.all_inner_texts())
+        page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_mbs.png"))
+
         page.get_by_label("Flywheel inertia J_F [kg m²]").fill("0")
         page.wait_for_selector("#validation-status[data-state=valid]")
-        run_model(page, "MBS", "mbs")
+        run_model(page, mbs_button, mbs_model)
         omega = {t["name"]: t["y"] for t in traces(page, "plot-omega") if t["name"].startswith("MBS")}
         big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]
         assert len(big) == len(small) and max(abs(a - b) for a, b in zip(big, small, strict=True)) > 1.0
 
-    if "compare" in available:
-        run_model(page, "Compare", "compare")
-        names = [t["name"] for t in traces(page, "plot-torque")]
-        assert any("MBS" in n for n in names) and any("kinetostatic" in n for n in names)
-        page.wait_for_selector("#diff-table td.num")
-
     if "frequency-sweep" in available:
         page.get_by_label("Sweep step [rpm]").fill("50")
         run_model(page, "Speed sweep", "frequency-sweep")
-        assert traces(page, "plot-sweep") and traces(page, "plot-campbell")
+        assert traces(page, "plot-sweep") and traces(page, "plot-campbell") and traces(page, "plot-modes")
+
+    # Downloads: a plot as PNG, the description as JSON, a run's results as CSV (the API's ?format=csv).
+    with page.expect_download() as png:
+        page.locator("button.png[data-plot=plot-torque]").click()
+    assert png.value.suggested_filename.endswith(".png")
+    with page.expect_download() as spec_json:
+        page.get_by_role("button", name="Download description JSON").click()
+    assert spec_json.value.suggested_filename.endswith(".json")
+    csv_href = page.locator("#run-list a[data-act=csv]").first.get_attribute("href")
+    assert csv_href.endswith("?format=csv")
+    csv = page.request.get(csv_href)
+    assert csv.ok and csv.text().startswith("shaft_deg")
 
     page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page.png"))
-    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_full.png"), full_page=True)
+    page.evaluate("() => document.getElementById('results').scrollTo(0, 99999)")
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_lower.png"))
 
     # The URL holds the set-up: a new page with that link shows the same flywheel inertia.
     link = page.url
@@ -127,7 +146,7 @@ def test_design_page(page, server_url):
     other = page.context.new_page()
     other.goto(link)
     other.wait_for_selector("body[data-ready=true]")
-    expected = "0" if "mbs" in available else "1"
+    expected = "0" if mbs_model in available else "1"
     assert other.get_by_label("Flywheel inertia J_F [kg m²]").input_value() == expected
     other.close()
     assert not offsite, f"the page must work offline, but it fetched {offsite[:3]}"
