@@ -23,6 +23,7 @@ module                   job
 =======================  =========================================================================
 """
 
+from .batch import simulate_batch
 from .bodies import RigidBody
 from .constants import GROUND
 from .forces import Moment, PointForce, RotationalSpringDamper, TranslationalSpringDamper
@@ -51,4 +52,5 @@ __all__ = [
     "TranslationalSpringDamper",
     "chung_hulbert",
     "simulate",
+    "simulate_batch",
 ]

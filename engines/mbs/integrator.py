@@ -80,7 +80,7 @@ def numba_available() -> bool:
     return True
 
 
-def choose_path(assembly, path, adaptive):
+def choose_path(assembly, path, adaptive, project_velocities=False):
     """Return ``(path, note)`` for the requested ``path``; ValueError if it cannot run."""
     if path not in PATHS:
         raise ValueError(f"path must be one of {PATHS}, got {path!r}")
@@ -89,6 +89,8 @@ def choose_path(assembly, path, adaptive):
         reasons.append("numba is not installed")
     if adaptive:
         reasons.append("adaptive step runs on the numpy path")
+    if project_velocities:
+        reasons.append("velocity projection runs on the numpy path")
     if assembly.has_user_functions:
         reasons.append("user-function forces are evaluated in Python")
     if path == PATH_COMPILED and reasons:
@@ -183,7 +185,7 @@ def simulate(
         raise ValueError("progress must be callable progress(t, fraction) or None")
     min_step = 1e-6 * step if min_step is None else _check_positive("min_step", min_step)
     max_step = (t_end - t_start) if max_step is None else _check_positive("max_step", max_step)
-    run_path, note = choose_path(assembly, path, adaptive)
+    run_path, note = choose_path(assembly, path, adaptive, project_velocities)
 
     try:
         state0 = consistent_initial_state(assembly, t_start)
@@ -197,7 +199,7 @@ def simulate(
 
         return run_compiled(
             assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
-            store_every, progress, note, project_velocities,
+            store_every, progress, note,
         )
     return _run_numpy(
         assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,

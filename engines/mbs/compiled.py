@@ -1,0 +1,374 @@
+"""The generalized-alpha loop of ``generalized_alpha.py`` compiled with numba (the fast path).
+
+Same scheme, same predictor, same Newton test and the same modified-Newton refresh rules as
+the numpy path, so both give the same numbers to round-off and Newton tolerance; the element
+equations are the very functions of ``kernels.py``. Everything per step happens inside one
+compiled call (no Python, no allocation); ``simulate`` calls it in chunks of
+``integrator.PROGRESS_CHUNK`` steps to report progress and allow cancelling. Limits: fixed step,
+no Python user functions, no velocity projection (``integrator.choose_path`` falls back to
+the numpy path and says so). ``advance_batch`` runs many variants of one model in parallel
+threads (``numba.prange``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS
+from .generalized_alpha import DIVERGENCE_RATE, NEWTON_MAXITER, REFRESH_RATE, SINGULAR_RCOND
+from .kernels import constraint_kernel, force_kernel
+
+
+@njit(cache=True)
+def lu_factor(A, piv):
+    """In-place LU with partial pivoting; False if a pivot is below SINGULAR_RCOND * max pivot."""
+    N = A.shape[0]
+    biggest = 0.0
+    for k in range(N):
+        p = k
+        best = abs(A[k, k])
+        for i in range(k + 1, N):
+            if abs(A[i, k]) > best:
+                best = abs(A[i, k])
+                p = i
+        piv[k] = p
+        if p != k:
+            for j in range(N):
+                tmp = A[k, j]
+                A[k, j] = A[p, j]
+                A[p, j] = tmp
+        pivot = A[k, k]
+        if abs(pivot) > biggest:
+            biggest = abs(pivot)
+        if pivot == 0.0 or not np.isfinite(pivot):
+            return False
+        for i in range(k + 1, N):
+            f = A[i, k] / pivot
+            A[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, N):
+                    A[i, j] -= f * A[k, j]
+    for k in range(N):
+        if abs(A[k, k]) <= SINGULAR_RCOND * biggest:
+            return False
+    return True
+
+
+@njit(cache=True)
+def lu_solve(LU, piv, b):
+    """Solve in place ``A x = b`` with the factors of ``lu_factor``."""
+    N = LU.shape[0]
+    for k in range(N):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(N):
+        s = b[i]
+        for j in range(i):
+            s -= LU[i, j] * b[j]
+        b[i] = s
+    for i in range(N - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, N):
+            s -= LU[i, j] * b[j]
+        b[i] = s / LU[i, i]
+
+
+@njit(cache=True)
+def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+              q, v, qdd, lam, t, bp, gp, res, S, build, work):
+    """Residual ``[M qdd + G^T lam - f; g / bp]`` and, if ``build``, the iteration matrix S."""
+    n = mass.shape[0]
+    qpad, vpad, qe, ve, ge, Ge, He, gte, Qe, Kq, Kv = work
+    for k in range(n):
+        qpad[k] = q[k]
+        vpad[k] = v[k]
+        res[k] = mass[k] * qdd[k] - grav[k]
+    qpad[n] = 0.0
+    vpad[n] = 0.0
+    if build:
+        S[:, :] = 0.0
+        for k in range(n):
+            S[k, k] = mass[k]
+    for e in range(c_type.shape[0]):
+        neq = c_neq[e]
+        row = c_row[e]
+        for a in range(6):
+            qe[a] = qpad[c_idx[e, a]]
+        ge[:] = 0.0
+        Ge[:, :] = 0.0
+        He[:, :, :] = 0.0
+        gte[:] = 0.0
+        constraint_kernel(c_type[e], c_par[e], qe, t, ge, Ge, He, gte)
+        for k in range(neq):
+            res[n + row + k] = ge[k] / bp
+            lk = lam[row + k]
+            for a in range(6):
+                ia = c_idx[e, a]
+                if ia < n:
+                    res[ia] += Ge[k, a] * lk
+                    if build:
+                        S[n + row + k, ia] += Ge[k, a]
+                        S[ia, n + row + k] += Ge[k, a]
+                        for b in range(6):
+                            ib = c_idx[e, b]
+                            if ib < n:
+                                S[ia, ib] += bp * lk * He[k, a, b]
+    for e in range(f_type.shape[0]):
+        for a in range(6):
+            qe[a] = qpad[f_idx[e, a]]
+            ve[a] = vpad[f_idx[e, a]]
+        Qe[:] = 0.0
+        Kq[:, :] = 0.0
+        Kv[:, :] = 0.0
+        force_kernel(f_type[e], f_law[e], f_par[e], qe, ve, t, 0.0, Qe, Kq, Kv)
+        for a in range(6):
+            ia = f_idx[e, a]
+            if ia < n:
+                res[ia] -= Qe[a]
+                if build:
+                    for b in range(6):
+                        ib = f_idx[e, b]
+                        if ib < n:
+                            S[ia, ib] -= bp * Kq[a, b] + gp * Kv[a, b]
+
+
+@njit(cache=True)
+def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+            coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
+            out_q, out_v, out_qdd, out_lam, stats):
+    """Advance ``nsteps`` fixed steps in place; return ``(code, steps_done, rows_written)``.
+
+    coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol); flags = (have_prev, lu_valid,
+    refresh); stats += (newton iterations, factorizations, steps). The outputs get the state
+    after every ``store_every``-th step and after the last one, rows written from 0 on.
+    """
+    n = mass.shape[0]
+    N = S.shape[0]
+    am, af, beta, gamma, h, atol, rtol = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
+    bp = h * h * beta * (1.0 - af) / (1.0 - am)
+    gp = h * gamma * (1.0 - af) / (1.0 - am)
+    ap = (1.0 - af) / (1.0 - am)
+    work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
+            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)))
+    res = np.zeros(N)
+    q1 = np.zeros(n)
+    v1 = np.zeros(n)
+    a1 = np.zeros(n)
+    qdd1 = np.zeros(n)
+    lam1 = np.zeros(N - n)
+    rows = 0
+    for step in range(nsteps):
+        t1 = t0 + (step + 1) * h
+        fresh_tried = False
+        while True:
+            for k in range(n):
+                if flags[0]:
+                    qdd1[k] = 2.0 * qdd[k] - qdd_prev[k]
+                else:
+                    qdd1[k] = qdd[k]
+                a1[k] = (af * qdd[k] - am * a[k]) / (1.0 - am) + ap * qdd1[k]
+                q1[k] = q[k] + h * v[k] + h * h * (0.5 - beta) * a[k] + h * h * beta * a1[k]
+                v1[k] = v[k] + h * (1.0 - gamma) * a[k] + h * gamma * a1[k]
+            for k in range(N - n):
+                lam1[k] = 2.0 * lam[k] - lam_prev[k] if flags[0] else lam[k]
+            fresh = False
+            if not flags[1] or flags[2]:
+                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+                          q1, v1, qdd1, lam1, t1, bp, gp, res, S, True, work)
+                stats[1] += 1
+                flags[2] = 0
+                if not lu_factor(S, piv):
+                    flags[1] = 0
+                    return CODE_SINGULAR, step, rows
+                flags[1] = 1
+                fresh = True
+            converged = False
+            norm_old = -1.0
+            rate = 0.0
+            finite = True
+            for _ in range(NEWTON_MAXITER):
+                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+                          q1, v1, qdd1, lam1, t1, bp, gp, res, S, False, work)
+                for k in range(N):
+                    if not np.isfinite(res[k]):
+                        finite = False
+                if not finite:
+                    break
+                lu_solve(S, piv, res)
+                stats[0] += 1
+                big = 0.0
+                moved = 0.0
+                for k in range(n):
+                    d = -res[k]
+                    qdd1[k] += d
+                    a1[k] += ap * d
+                    q1[k] += bp * d
+                    v1[k] += gp * d
+                    if abs(bp * d) > big:
+                        big = abs(bp * d)
+                    if abs(q1[k] - q[k]) > moved:
+                        moved = abs(q1[k] - q[k])
+                for k in range(N - n):
+                    lam1[k] -= res[n + k]
+                norm = big / (atol + rtol * moved)
+                if norm_old >= 0.0:
+                    rate = norm / norm_old if norm_old > 0.0 else 0.0
+                    if rate >= DIVERGENCE_RATE:
+                        break
+                    if rate / (1.0 - rate) * norm <= 1.0 or norm <= 1.0:
+                        converged = True
+                        break
+                elif norm <= 1.0:
+                    converged = True
+                    break
+                norm_old = norm
+            if converged:
+                if rate > REFRESH_RATE:
+                    flags[2] = 1
+                break
+            if fresh or fresh_tried:
+                return (CODE_NOT_FINITE if not finite else CODE_NEWTON_FAILED), step, rows
+            flags[2] = 1
+            fresh_tried = True
+        store = (step + 1) % store_every == 0 or step == nsteps - 1
+        for k in range(n):
+            qdd_prev[k] = qdd[k]
+            q[k] = q1[k]
+            v[k] = v1[k]
+            a[k] = a1[k]
+            qdd[k] = qdd1[k]
+            if store:
+                out_q[rows, k] = q1[k]
+                out_v[rows, k] = v1[k]
+                out_qdd[rows, k] = qdd1[k]
+        for k in range(N - n):
+            lam_prev[k] = lam[k]
+            lam[k] = lam1[k]
+            if store:
+                out_lam[rows, k] = lam1[k]
+        rows += store
+        flags[0] = 1
+        stats[2] += 1
+    return CODE_SUCCESS, nsteps, rows
+
+
+@njit(cache=True, parallel=True)
+def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+                  coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
+                  out_q, out_v, out_qdd, out_lam, stats, codes, done, written):
+    """``advance`` for V variants at once: every array gains a leading axis of length V
+    (``c_type``, ``c_idx``, ``c_row``, ``c_neq``, ``f_type``, ``f_law``, ``f_idx``, ``coef`` and
+    ``t0`` are shared)."""
+    for k in prange(mass.shape[0]):
+        code, steps, rows = advance(mass[k], grav[k], c_type, c_idx, c_row, c_neq, c_par[k], f_type, f_law,
+                                    f_idx, f_par[k], coef, t0, nsteps, store_every, q[k], v[k], a[k], qdd[k],
+                                    lam[k], qdd_prev[k], lam_prev[k], flags[k], S[k], piv[k], out_q[k],
+                                    out_v[k], out_qdd[k], out_lam[k], stats[k])
+        codes[k] = code
+        done[k] = steps
+        written[k] = rows
+
+
+@njit(cache=True)
+def _reactions(c_type, c_idx, c_row, c_neq, c_par, q, lam, out):
+    n = q.shape[1]
+    qpad = np.zeros(n + 1)
+    qe = np.zeros(6)
+    ge = np.zeros(3)
+    Ge = np.zeros((3, 6))
+    He = np.zeros((3, 6, 6))
+    gte = np.zeros(3)
+    for s in range(q.shape[0]):
+        for k in range(n):
+            qpad[k] = q[s, k]
+        for e in range(c_type.shape[0]):
+            for a in range(6):
+                qe[a] = qpad[c_idx[e, a]]
+            Ge[:, :] = 0.0
+            constraint_kernel(c_type[e], c_par[e], qe, 0.0, ge, Ge, He, gte)
+            for a in range(6):
+                acc = 0.0
+                for k in range(c_neq[e]):
+                    acc -= Ge[k, a] * lam[s, c_row[e] + k]
+                out[s, e, a] = acc
+
+
+def compiled_reactions(assembly, q, lam):
+    """Compiled ``results.generalized_reactions``: (N, J, 6) array of ``-G_e^T lambda_e``."""
+    out = np.zeros((q.shape[0], assembly.c_type.shape[0], 6))
+    if assembly.c_type.shape[0]:
+        _reactions(assembly.c_type, assembly.c_idx, assembly.c_row, assembly.c_neq, assembly.c_par,
+                   np.ascontiguousarray(q), np.ascontiguousarray(lam).reshape(q.shape[0], -1), out)
+    return out
+
+
+def tables(assembly):
+    """The arrays ``advance`` reads, in its argument order."""
+    return (assembly.mass, assembly.gravity_force, assembly.c_type, assembly.c_idx, assembly.c_row,
+            assembly.c_neq, assembly.c_par, assembly.f_type, assembly.f_law, assembly.f_idx, assembly.f_par)
+
+
+def new_workspace(assembly, state, a0):
+    """Mutable state arrays of ``advance``: q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv."""
+    q, v, qdd, lam = (np.array(x, dtype=float) for x in state)
+    N = assembly.n + assembly.m
+    return [q, v, np.array(a0, dtype=float), qdd, lam, qdd.copy(), lam.copy(),
+            np.zeros(3, dtype=np.int64), np.zeros((N, N)), np.zeros(N, dtype=np.int64)]
+
+
+def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note):
+    """Fixed-step run on the compiled path; returns a ``SimulationResult`` (see ``integrator``)."""
+    import math
+
+    from .generalized_alpha import chung_hulbert, starting_acceleration
+    from .integrator import PROGRESS_CHUNK, TIME_EPS, _compiled_result
+    from .results import SolverStatistics
+
+    span = t_end - t0
+    nsteps = max(1, math.ceil(span / step * (1.0 - TIME_EPS)))
+    h = span / nsteps
+    am, af, beta, gamma = chung_hulbert(rho_inf)
+    q, v, qdd, lam = state0
+    a0 = starting_acceleration(assembly, t0, q, v, qdd, (am - af) * h)
+    ws = new_workspace(assembly, state0, a0)
+    coef = np.array([am, af, beta, gamma, h, atol, rtol])
+    n, m = assembly.n, assembly.m
+    chunk = nsteps if progress is None else PROGRESS_CHUNK
+    chunk -= chunk % store_every if chunk > store_every else 0  # chunk borders on stored steps
+    rows_max = nsteps // store_every + 2 + nsteps // max(chunk, 1)
+    out_q, out_v, out_a, out_lam = (np.zeros((rows_max, k)) for k in (n, n, n, m))
+    out_t = np.zeros(rows_max)
+    stats = np.zeros(3, dtype=np.int64)
+    done, rows, code, cancelled_at = 0, 0, CODE_SUCCESS, None
+    tab = tables(assembly)
+    while done < nsteps:
+        count = min(chunk, nsteps - done)
+        code, steps, written = advance(*tab, coef, t0 + done * h, count, store_every, *ws, out_q[rows:],
+                                       out_v[rows:], out_a[rows:], out_lam[rows:], stats)
+        stored = np.arange(store_every - 1, steps, store_every)
+        if code == CODE_SUCCESS and (stored.size == 0 or stored[-1] != steps - 1):
+            stored = np.append(stored, steps - 1)
+        out_t[rows : rows + written] = t0 + (done + stored[:written] + 1) * h
+        done += steps
+        rows += written
+        if code != CODE_SUCCESS:
+            break
+        if progress is not None and done < nsteps and progress(t0 + done * h, done / nsteps) is False:
+            cancelled_at = t0 + done * h
+            break
+    if progress is not None and code == CODE_SUCCESS and cancelled_at is None:
+        progress(t_end, 1.0)
+    arrays = (
+        np.concatenate([[t0], out_t[:rows]]),
+        np.vstack([state0[0], out_q[:rows]]),
+        np.vstack([state0[1], out_v[:rows]]),
+        np.vstack([state0[2], out_a[:rows]]),
+        np.vstack([np.reshape(state0[3], (1, m)), out_lam[:rows]]),
+    )
+    stats_obj = SolverStatistics(int(stats[2]), int(stats[0]), int(stats[1]), 0)
+    t_fail = t0 + (done + 1) * h
+    return _compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at)

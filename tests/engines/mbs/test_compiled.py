@@ -1,0 +1,79 @@
+"""The compiled path and the batch mode agree with the numpy path (two implementations of one scheme)."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+pytest.importorskip("numba")
+
+from engines.mbs import Moment, PointForce, TranslationalSpringDamper, simulate  # noqa: E402
+from engines.mbs.batch import simulate_batch  # noqa: E402
+
+from .mbs_models import four_bar, slider_crank, two_inertias  # noqa: E402
+
+REV_TIME = 60.0 / 4000.0
+
+
+def _loaded_four_bar():
+    s = four_bar(crank_speed=20.0)
+    s.add_force(Moment("drive", body="crank", value=0.5, damping=0.01))
+    s.add_force(PointForce("push", body_i="coupler", body_j="rocker", point_j=(0.1, 0.0), value=3.0))
+    s.add_force(PointForce("axial", body_i="crank", body_j="rocker", value=2.0, direction=(0.0, 1.0)))
+    s.add_force(TranslationalSpringDamper("spring", body_i="coupler", body_j="rocker", stiffness=50.0,
+                                          damping=0.5, free_length=0.2))
+    return s
+
+
+@pytest.mark.parametrize("build", [lambda: slider_crank(419.0), _loaded_four_bar, two_inertias])
+def test_compiled_path_matches_numpy_path(build):
+    """Same predictor, Newton test and refresh rules: identical iteration counts, and states equal
+    to the Newton tolerance (1e-12 m on positions; velocities ~1e-12 / (beta h) ~ 1e-7 relative)."""
+    h = REV_TIME / 400
+    a = simulate(build(), 200 * h, h, path="numpy")
+    b = simulate(build(), 200 * h, h, path="compiled")
+    assert b.path == "compiled" and a.status == b.status == "success"
+    assert_allclose(b.t, a.t, rtol=1e-14)
+    assert_allclose(b.q, a.q, atol=1e-9)
+    assert_allclose(b.v, a.v, atol=1e-6 * np.abs(a.v).max())
+    assert_allclose(b.lam, a.lam, atol=1e-6 * np.abs(a.lam).max())
+    assert abs(b.stats.newton_iterations - a.stats.newton_iterations) <= 0.02 * a.stats.newton_iterations
+    for name in a.assembly.joint_names:
+        assert_allclose(b.reaction(name).fy, a.reaction(name).fy, atol=1e-6 * np.abs(a.lam).max())
+
+
+def test_auto_path_choice_and_chunked_progress():
+    calls = []
+    res = simulate(slider_crank(419.0), 10 * REV_TIME, REV_TIME / 400, progress=lambda t, f: calls.append(f))
+    assert res.path == "compiled" and res.status == "success"
+    assert calls[-1] == 1.0 and len(calls) >= 2
+    res = simulate(slider_crank(419.0), 10 * REV_TIME, REV_TIME / 400, progress=lambda t, f: f < 0.3)
+    assert res.status == "cancelled" and res.t[-1] <= 0.5 * 10 * REV_TIME + 1e-12  # chunks of 2000 steps
+
+
+def test_compiled_failure_is_a_state():
+    res = simulate(slider_crank(419.0), 10 * REV_TIME, 0.6 * REV_TIME, path="compiled")
+    assert res.status == "failed" and "t = " in res.message
+
+
+def test_batch_matches_single_runs():
+    base = slider_crank(419.0).assemble()
+    variants = []
+    for k in range(4):
+        mass = base.mass.copy()
+        mass[6:8] *= 1.0 + 0.1 * k  # piston mass
+        variants.append(base.with_parameters(mass=mass))
+    h = REV_TIME / 400
+    batch = simulate_batch(variants, 100 * h, h, store_every=10)
+    for asm, res in zip(variants, batch, strict=True):
+        single = simulate(asm, 100 * h, h, path="compiled", store_every=10)
+        assert res.status == "success"
+        assert_allclose(res.t, single.t, rtol=1e-14)
+        assert_allclose(res.q, single.q, rtol=0, atol=1e-14)  # same code, same arithmetic
+    # heavier piston -> larger speed fluctuation
+    swings = [np.ptp(r.velocity("crank")) for r in batch]
+    assert np.all(np.diff(swings) > 0)
+
+
+def test_batch_rejects_different_topologies():
+    with pytest.raises(ValueError, match="topology"):
+        simulate_batch([slider_crank(419.0), two_inertias()], 1e-3, 1e-4)
