@@ -32,10 +32,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from engines import checks
-from engines.crank_forces import cylinder_forces, free_moments_nm, order_amplitudes
+from engines.crank_forces import cylinder_forces, total_series
 from engines.description import Cranktrain
 from engines.gas import gas_force_n
-from engines.kinetostatic import FREE_FORCE_ORDERS, shaft_grid_deg
+from engines.kinetostatic import shaft_grid_deg
 from engines.results import ModelResult, failed
 from engines.rigid_shaft import (
     CYCLE_TIME_RTOL,
@@ -50,6 +50,7 @@ from engines.rigid_shaft import (
     rk4_energy_cycle,
     shaft_grid,
 )
+from engines.signals import free_force_scalars, torque_scalars
 
 MODEL = "analytic"
 CRITICAL_MARGIN = 1e-6  # w0 must exceed the critical initial speed by this relative margin (else refused).
@@ -328,11 +329,7 @@ def dynamic_result(spec: Cranktrain, solution: RigidSolution, options: AnalyticO
     pick = slice(None, None, refine)
     w_r, a_r = omega[pick], alpha[pick]
     forces = cylinder_forces(spec, shaft_deg, w_r, a_r, gas_force_n(spec, shaft_deg))
-    vertical = forces.free_force_vertical_n.sum(axis=0)
-    horizontal = forces.free_force_horizontal_n.sum(axis=0)
-    torque = forces.crank_moment_nm.sum(axis=0)
-    gas_torque = forces.gas_moment_nm.sum(axis=0)
-    moment_transverse, moment_vertical = free_moments_nm(spec, forces)
+    totals = total_series(spec, forces)
 
     load_mean = float(np.mean(solution.load_moment))
     scalars = {
@@ -353,21 +350,12 @@ def dynamic_result(spec: Cranktrain, solution: RigidSolution, options: AnalyticO
         "alpha_min_rad_s2": float(alpha.min()),
         "alpha_max_rad_s2": float(alpha.max()),
         "alpha_consistency_error": consistency,
-        "torque_mean_nm": float(torque.mean()),
-        "torque_max_nm": float(torque.max()),
-        "torque_min_nm": float(torque.min()),
-        "gas_torque_mean_nm": float(gas_torque.mean()),
+        **torque_scalars(totals["torque_nm"]),
+        "gas_torque_mean_nm": float(totals["gas_torque_nm"].mean()),
         "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
         **solution.extra_scalars,
+        **free_force_scalars(totals, spec.cycle_deg),
     }
-    for name, signal in (("free_force_vertical", vertical), ("free_force_horizontal", horizontal),
-                         ("free_moment_transverse", moment_transverse), ("free_moment_vertical", moment_vertical)):
-        unit = "n" if name.startswith("free_force") else "nm"
-        scalars[f"{name}_max_{unit}"] = float(signal.max())
-        scalars[f"{name}_min_{unit}"] = float(signal.min())
-        scalars[f"{name}_amplitude_{unit}"] = float(0.5 * (signal.max() - signal.min()))
-        for order, amplitude in order_amplitudes(signal, spec.cycle_deg, FREE_FORCE_ORDERS).items():
-            scalars[f"{name}_order{order}_{unit}"] = amplitude
     if not math.isfinite(scalars["critical_mean_speed_rpm"]):
         del scalars["critical_mean_speed_rpm"]
 
@@ -389,13 +377,8 @@ def dynamic_result(spec: Cranktrain, solution: RigidSolution, options: AnalyticO
             "time_s": time[pick],
             "omega_rad_s": w_r,
             "alpha_rad_s2": a_r,
-            "free_force_vertical_n": vertical,
-            "free_force_horizontal_n": horizontal,
-            "torque_nm": torque,
-            "gas_torque_nm": gas_torque,
+            **totals,
             "load_moment_nm": solution.load_moment[pick],
-            "free_moment_transverse_nm": moment_transverse,
-            "free_moment_vertical_nm": moment_vertical,
         },
         cylinders=[forces.per_cylinder(k) for k in range(spec.n_cylinders)],
         warnings=warnings,

@@ -141,3 +141,16 @@ def order_amplitudes(signal: np.ndarray, cycle_deg: float, orders: tuple[int, ..
         j = k * revolutions
         out[k] = float(2.0 * abs(spectrum[j])) if j < spectrum.size else 0.0
     return out
+
+
+def total_series(spec: Cranktrain, forces: CylinderForces) -> dict[str, np.ndarray]:
+    """The engine totals of the result contract: free forces, torque, gas torque and free moments."""
+    transverse, vertical_axis = free_moments_nm(spec, forces)
+    return {
+        "free_force_vertical_n": forces.free_force_vertical_n.sum(axis=0),
+        "free_force_horizontal_n": forces.free_force_horizontal_n.sum(axis=0),
+        "torque_nm": forces.crank_moment_nm.sum(axis=0),
+        "gas_torque_nm": forces.gas_moment_nm.sum(axis=0),
+        "free_moment_transverse_nm": transverse,
+        "free_moment_vertical_nm": vertical_axis,
+    }

@@ -10,14 +10,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines import checks
-from engines.crank_forces import cylinder_forces, free_moments_nm
+from engines.crank_forces import cylinder_forces, total_series
 from engines.description import Cranktrain
 from engines.errors import SpecError
 from engines.gas import gas_force_n
 from engines.results import ModelResult
-from engines.signals import FREE_FORCE_ORDERS, free_force_scalars, torque_scalars
+from engines.signals import free_force_scalars, torque_scalars
 
-__all__ = ["FREE_FORCE_ORDERS", "KinetostaticOptions", "crank_moments_nm", "run_kinetostatic", "shaft_grid_deg"]
 
 @dataclass(frozen=True)
 class KinetostaticOptions:
@@ -46,28 +45,14 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
     shaft_deg = shaft_grid_deg(spec, options.step_deg)
     omega = spec.omega_rad_s
     forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg))
-    vertical = forces.free_force_vertical_n.sum(axis=0)
-    horizontal = forces.free_force_horizontal_n.sum(axis=0)
-    torque = forces.crank_moment_nm.sum(axis=0)
-    gas_torque = forces.gas_moment_nm.sum(axis=0)
-    moment_transverse, moment_vertical = free_moments_nm(spec, forces)
-
-    series = {
-        "shaft_deg": shaft_deg,
-        "free_force_vertical_n": vertical,
-        "free_force_horizontal_n": horizontal,
-        "torque_nm": torque,
-        "gas_torque_nm": gas_torque,
-        "free_moment_transverse_nm": moment_transverse,
-        "free_moment_vertical_nm": moment_vertical,
-    }
+    series = {"shaft_deg": shaft_deg, **total_series(spec, forces)}
     scalars = {
         "speed_rpm": spec.speed_rpm,
         "omega_rad_s": omega,
         "rod_ratio": spec.geometry.rod_ratio,
         "displacement_m3": spec.displacement_m3,
-        **torque_scalars(torque),
-        "gas_torque_mean_nm": float(gas_torque.mean()),
+        **torque_scalars(series["torque_nm"]),
+        "gas_torque_mean_nm": float(series["gas_torque_nm"].mean()),
         "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
         **free_force_scalars(series, spec.cycle_deg),
     }
