@@ -60,7 +60,8 @@ def test_pinned_plotly_is_the_python_package_copy():
 
 def test_design_page(page, server_url):
     offsite = []
-    page.on("request", lambda req: None if req.url.startswith((server_url, "data:", "blob:")) else offsite.append(req.url))
+    local = (server_url, "data:", "blob:")
+    page.on("request", lambda req: None if req.url.startswith(local) else offsite.append(req.url))
     page.goto("/")
     page.wait_for_selector("body[data-ready=true]")
 
