@@ -104,3 +104,23 @@ def test_user_function_moment_reads_state():
     assert a.path == "numpy" and "user-function" in a.path_note
     np.testing.assert_allclose(a.v, b.v, rtol=1e-9, atol=1e-12)  # same equations, Newton tolerance
     np.testing.assert_allclose(a.velocity("wheel")[-1], 10.0 * np.exp(-0.2 / 0.5), rtol=1e-4)  # h^2
+
+
+def test_adaptive_step_follows_its_tolerance():
+    """Adaptive mode reaches t_end; a 100x tighter local tolerance needs more steps and gives a
+    smaller crank-speed error (the estimate is O(h^3) per step, so steps grow ~100^(1/3) = 4.6x)."""
+    w0 = 419.0
+    runs = []
+    for rtol in (1e-4, 1e-6):
+        res = simulate(slider_crank(w0), 2 * REV_TIME, REV_TIME / 100, adaptive=True, error_atol=1e-8,
+                       error_rtol=rtol)
+        assert res.status == "success" and res.path == "numpy", res.message
+        assert res.t[-1] == pytest.approx(2 * REV_TIME, rel=1e-12)
+        phi, w = res.coordinate("crank"), res.velocity("crank")
+        lam = 0.3
+        du = 0.045 * (np.sin(phi) + lam * np.sin(phi) * np.cos(phi) / np.sqrt(1 - lam**2 * np.sin(phi) ** 2))
+        exact = w0 * np.sqrt(0.006 / (0.006 + 0.5 * du**2))
+        runs.append((res.stats.steps, np.max(np.abs(w / exact - 1))))
+    (steps_loose, err_loose), (steps_tight, err_tight) = runs
+    assert 2.0 < steps_tight / steps_loose < 10.0
+    assert err_tight < 0.2 * err_loose
