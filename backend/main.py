@@ -43,6 +43,9 @@ def create_app(workers: int | None = None, settings: Settings | None = None) -> 
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
+        if getattr(app.state, "runner", None) is not None:  # already running (a nested test client): share it
+            yield
+            return
         store = JobStore(settings.database_path)
         runner = JobRunner(store, settings)
         runner.start()

@@ -160,7 +160,7 @@ class JobStore:
         """The oldest queued job, now running (its attempts counted), or None."""
         with self._lock:
             return self._one(
-                "UPDATE jobs SET status='running', started_at=?, attempts=attempts+1, progress=0, message=''"
+                "UPDATE jobs SET status='running', started_at=?, attempts=attempts+1, progress=0"
                 " WHERE seq=(SELECT seq FROM jobs WHERE status='queued' ORDER BY seq LIMIT 1)"
                 f" RETURNING {COLUMNS}", (time.time(),))
 

@@ -70,4 +70,4 @@ def public(job: JobRecord) -> JobPublic:
         id=job.id, model=job.model, status=job.status, progress=min(max(job.progress, 0.0), 1.0),
         message=job.message, created_at=_time(job.created_at), started_at=_time(job.started_at),
         finished_at=_time(job.finished_at), timings=job.timings, reused_from=job.reused_from,
-        worker_pid=job.worker_pid, links=links(job.id))
+        worker_pid=job.worker_pid, attempts=job.attempts, links=links(job.id))

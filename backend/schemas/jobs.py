@@ -45,6 +45,7 @@ class JobPublic(BaseModel):
     timings: dict[str, float]
     reused_from: str | None = Field(None, description="id of the job whose stored result this job reuses")
     worker_pid: int | None = Field(None, description="process that ran (or runs) the job")
+    attempts: int = Field(0, description="times the job was started (2 after a restart interrupted it)")
     links: JobLinks
 
 

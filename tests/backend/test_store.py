@@ -1,0 +1,85 @@
+"""The job store on its own: life cycle, restart recovery, reuse, pruning."""
+
+import time
+import zlib
+
+from backend.jobs.store import INTERRUPTED, REQUEUED, JobStore
+
+
+def new(store: JobStore, h: str = "h") -> str:
+    return store.create("kinetostatic", "{}", "{}", h).id
+
+
+def test_life_cycle_and_claim_order(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    first, second = new(store), new(store)
+    job = store.claim_next()
+    assert job.id == first and job.status == "running" and job.attempts == 1
+    assert store.finish(first, "succeeded", "", zlib.compress(b"{}"), {"run_s": 0.1})
+    assert not store.finish(first, "failed", "late")  # only a running job can finish
+    assert store.get(first).status == "succeeded" and store.get(first).has_result
+    assert store.claim_next().id == second and store.claim_next() is None
+
+
+def test_cancel_queued_running_and_finished(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    running, queued = new(store), new(store)
+    store.claim_next()
+    before, job = store.cancel(queued)
+    assert before == "queued" and job.status == "cancelled"
+    before, job = store.cancel(running)
+    assert before == "running" and job.status == "cancelled" and job.message == "cancelled by request"
+    assert not store.finish(running, "succeeded", "")  # a result arriving after cancellation is dropped
+    assert store.cancel(running)[1].status == "cancelled"
+    assert store.cancel("missing") is None
+
+
+def test_restart_requeues_once_then_fails(tmp_path):
+    path = tmp_path / "jobs.sqlite"
+    store = JobStore(path)
+    job_id = new(store)
+    store.claim_next()
+    store.close()  # the server dies while the job runs
+    store = JobStore(path)
+    assert store.recover() == {"requeued": 1, "failed": 0}
+    job = store.get(job_id)
+    assert job.status == "queued" and job.message == REQUEUED
+    assert store.claim_next().attempts == 2
+    store.close()  # ... and dies again
+    store = JobStore(path)
+    assert store.recover() == {"requeued": 0, "failed": 1}
+    job = store.get(job_id)
+    assert job.status == "failed" and job.message == INTERRUPTED and job.finished_at
+
+
+def test_clean_stop_requeues_without_counting(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    job_id = new(store)
+    store.claim_next()
+    store.requeue(job_id, "stopped")
+    job = store.get(job_id)
+    assert job.status == "queued" and job.attempts == 0 and job.started_at is None
+
+
+def test_reuse_copies_the_newest_succeeded_result(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    assert store.create_reused("kinetostatic", "{}", "{}", "abc") is None
+    job_id = new(store, "abc")
+    store.claim_next()
+    store.finish(job_id, "succeeded", "", zlib.compress(b'{"x": 1}'))
+    reused = store.create_reused("kinetostatic", "{}", "{}", "abc")
+    assert reused.status == "succeeded" and reused.reused_from == job_id and reused.progress == 1
+    assert zlib.decompress(store.result(reused.id)) == b'{"x": 1}'
+
+
+def test_prune_by_count_and_age_keeps_unfinished(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    ids = [new(store) for _ in range(5)]
+    for _ in range(4):
+        job = store.claim_next()
+        store.finish(job.id, "succeeded", "")
+    assert store.prune(0, 2) == 2  # the two oldest finished jobs go
+    assert store.get(ids[0]) is None and store.get(ids[1]) is None and store.get(ids[4]).status == "queued"
+    store._db.execute("UPDATE jobs SET finished_at=? WHERE id=?", (time.time() - 40 * 86400, ids[2]))
+    assert store.prune(30, 0) == 1 and store.get(ids[2]) is None
+    assert store.list(10, 0)[1] == 2
