@@ -35,8 +35,29 @@ def series_columns(result: dict) -> dict[str, list]:
     return {k: v for k, v in columns.items() if len(v) == length}
 
 
+def rows_table(result: dict) -> tuple[list[str], list[list]] | None:
+    """Header and rows of a result that carries a table in ``scalars.rows`` (a sweep), else None.
+
+    Columns in the order of ``scalars.columns`` when given, then any others in order of appearance;
+    a missing value (a failed point's metric) is an empty cell."""
+    rows = result.get("scalars", {}).get("rows")
+    if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
+        return None
+    header = [c for c in result["scalars"].get("columns", []) if isinstance(c, str)]
+    for row in rows:
+        header += [k for k in row if k not in header]
+    return header, [["" if row.get(k) is None else row.get(k) for k in header] for row in rows]
+
+
 def result_csv(result: dict) -> str:
-    """The series of a result as CSV text with a header row."""
+    """The series of a result as CSV text with a header row; a sweep's rows table for a sweep result."""
+    table = rows_table(result)
+    if table is not None:
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(table[0])
+        writer.writerows(table[1])
+        return out.getvalue()
     columns = series_columns(result)
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")

@@ -51,6 +51,7 @@ MODELS: dict[str, ModelEntry] = {
                             "multibody run-up over speed: transient torsional response"),
     "compare": ModelEntry("engines.compare", "CompareOptions", "run_compare",
                           "kinetostatic, analytic, MBS and frequency side by side with the Table-14 metric"),
+    "sweep": ModelEntry("engines.sweep", "SweepOptions", "run_sweep", "one model over a grid of description variants"),
 }
 
 
