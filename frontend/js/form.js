@@ -44,15 +44,16 @@ export const GROUPS = [
     { path: "rho_inf", label: "Numerical damping rho_inf", unit: "count" },
     { path: "frahme", label: "Frahme inertia (frequency)", type: "select", boolean: true, choices: [["true", "on"], ["false", "off"]] },
     { path: "static_moments", label: "Static moments (frequency)", type: "select", choices: [["include", "include"], ["exclude", "exclude (V-Engine)"]] },
-    { path: "speed_from_rpm", label: "Sweep from", unit: "rpm" },
-    { path: "speed_to_rpm", label: "Sweep to", unit: "rpm" },
+    { path: "speed_from_rpm", label: "Sweep / run-up from", unit: "rpm" },
+    { path: "speed_to_rpm", label: "Sweep / run-up to", unit: "rpm" },
     { path: "speed_step_rpm", label: "Sweep step", unit: "rpm" },
+    { path: "rate_rpm_per_s", label: "Run-up rate (MBS run-up)", unit: "rpm_s" },
   ] },
 ];
 
 export const DEFAULT_OPTIONS = {
   steps_per_rev: 400, settle_cycles: 2, cycles: 1, rho_inf: 0.9,
-  frahme: true, static_moments: "include", speed_from_rpm: 1000, speed_to_rpm: 7000, speed_step_rpm: 10,
+  frahme: true, static_moments: "include", speed_from_rpm: 1000, speed_to_rpm: 7000, speed_step_rpm: 10, rate_rpm_per_s: 2000,
 };
 
 const idFor = (target, path) => `f-${target}-${path.replace(/[^a-z0-9]+/gi, "-")}`;

@@ -18,7 +18,7 @@ const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas pr
 const MODEL_OPTIONS = {
   mbs: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
   frequency: ["frahme", "static_moments"],
-  "mbs-runup": ["steps_per_rev", "rho_inf", "speed_from_rpm", "speed_to_rpm"],
+  "mbs-runup": ["speed_from_rpm", "speed_to_rpm", "rate_rpm_per_s", "rho_inf"],
   compare: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf", "frahme", "static_moments"],
   "frequency-sweep": ["speed_from_rpm", "speed_to_rpm", "speed_step_rpm", "frahme", "static_moments"],
 };

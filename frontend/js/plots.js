@@ -110,8 +110,8 @@ export function angleTraces(runs, section) {
   return out;
 }
 
-const LABELLED_CRITICAL = 8; // Critical speeds marked in the sweep plot (the strongest orders).
-const CRITICAL_SPACING = 0.035; // Smallest distance between two marked critical speeds, fraction of the range.
+const LABELLED_CRITICAL = 6; // Critical speeds marked in the sweep plot (the strongest orders).
+const CRITICAL_SPACING = 0.08; // Smallest distance between two marked critical speeds, fraction of the range.
 
 function sweepFigure(runs, section) {
   const traces = [];
@@ -125,7 +125,9 @@ function sweepFigure(runs, section) {
       s.section_moment_amplitude_nm.forEach((arr, k) => {
         if (!Array.isArray(arr) || arr.length !== s.speed_rpm.length) return;
         if (section !== "all" && Number(section) !== k + 1) return;
-        const trace = line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, { color: PALETTE[k % PALETTE.length] });
+        // One sweep: a colour per section. Several (sweep and run-up): colour per model, dash per section.
+        const trace = line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, sweeps.length === 1 ? { color: PALETTE[k % PALETTE.length] } : {});
+        if (sweeps.length > 1) trace.line.dash = DASHES[k % DASHES.length];
         if (sweeps.length === 1) {
           trace.name = `section ${k + 1} (${MODEL_STYLE[part.model]?.label ?? part.model})`;
           trace.line.dash = "solid";

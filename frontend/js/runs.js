@@ -101,16 +101,19 @@ export class Runs {
       if (run.status === "cancelling") continue;
       const job = await api.getJob(run.jobId);
       if (run.status === "cancelling" && !DONE.has(job.status)) continue;
-      run.status = job.status;
       run.progress = Number.isFinite(job.progress) ? job.progress : run.progress;
       run.message = job.message ?? "";
+      if (job.status === "succeeded") {
+        // "succeeded" only once the result is here, so whoever waits on the status finds the curves.
+        run.status = "fetching";
+        this.updateRow(run);
+        run.result = await api.getResult(run.jobId);
+        if (run.result?.status && run.result.status !== "succeeded") run.message = run.result.message ?? run.result.status;
+        run.progress = 1;
+      }
+      run.status = job.status;
       this.onProgress(run);
       this.updateRow(run);
-    }
-    if (run.status === "succeeded") {
-      run.result = await api.getResult(run.jobId);
-      if (run.result?.status && run.result.status !== "succeeded") run.message = run.result.message ?? run.result.status;
-      run.progress = 1;
     }
     this.onProgress(run);
     this.render();

@@ -5,6 +5,7 @@ export const UNITS = {
   mm: { label: "mm", toSI: (v) => v / 1000, fromSI: (v) => v * 1000 },
   deg: { label: "°", toSI: (v) => v, fromSI: (v) => v },
   rpm: { label: "rpm", toSI: (v) => v, fromSI: (v) => v },
+  rpm_s: { label: "rpm/s", toSI: (v) => v, fromSI: (v) => v },
   kg: { label: "kg", toSI: (v) => v, fromSI: (v) => v },
   g: { label: "g", toSI: (v) => v / 1000, fromSI: (v) => v * 1000 },
   kgm2: { label: "kg m²", toSI: (v) => v, fromSI: (v) => v },
