@@ -83,7 +83,7 @@ export class Runs {
         }
       }
       run.jobId = job.id;
-      run.status = job.status ?? "queued";
+      run.status = "queued"; // even when the server reused a finished result: poll() fetches it
       this.render();
       await this.poll(run);
     } catch (err) {
