@@ -25,7 +25,7 @@ export function fmtInput(value) {
 /** A number for display with a sensible number of significant digits. */
 export function fmt(value, digits = 4) {
   if (typeof value !== "number" || !Number.isFinite(value)) return String(value ?? "–");
-  if (value === 0) return "0";
+  if (value === 0 || Math.abs(value) < 1e-9) return "0"; // round-off (e.g. a horizontal force of 1e-13 N)
   const abs = Math.abs(value);
   if (abs >= 1e6 || abs < 1e-3) return value.toExponential(digits - 1);
   return String(Number(value.toPrecision(digits)));
