@@ -1,8 +1,9 @@
 """The dispatcher: a thread in the server that runs every job in its own worker process.
 
 - At most ``WORKERS`` jobs run at once. Each runs in a fresh process forked by a ``forkserver``
-  (never ``fork`` from this threaded server) that imported numpy and the engines once, so a start
-  costs milliseconds.
+  (never ``fork`` from this threaded server) that imported numpy and the engines once. A few such
+  processes are kept ready (spares, waiting for a task on their pipe), so starting a job is one
+  message, not a fork; every process runs one job and exits.
 - Progress and the result come back over a pipe; the thread writes them to the store.
 - Cancelling a running job marks it cancelled at once (:meth:`JobStore.cancel`), raises the
   job's shared cancel flag (its progress callback then returns False) and terminates the process
@@ -30,6 +31,16 @@ POLL_S = 0.2  # Longest sleep of the dispatcher between checks of timeouts and c
 PROGRESS_WRITE_S = 0.25  # Shortest time between two progress writes of one job.
 KILL_AFTER_S = 2.0  # Time after SIGTERM before SIGKILL.
 PRUNE_EVERY_S = 600.0  # Time between two prunings of old jobs.
+MAX_SPARES = 4  # Most worker processes kept ready for the next jobs (at most WORKERS).
+
+
+@dataclass
+class Spare:
+    """A started worker process waiting for its task."""
+
+    process: mp.process.BaseProcess
+    conn: connection.Connection
+    cancel_flag: object
 
 
 @dataclass
@@ -60,6 +71,7 @@ class JobRunner:
         self.ctx = mp.get_context(START_METHOD)
         self.ctx.set_forkserver_preload(PRELOAD)
         self.running: dict[str, Running] = {}
+        self.spares: list[Spare] = []
         self._cancels: set[str] = set()
         self._lock = threading.Lock()
         self._wake_r, self._wake_w = os.pipe()
@@ -107,6 +119,13 @@ class JobRunner:
             self._kill(run)
             self.store.requeue(job_id, "re-queued: the server stopped while it ran")
         self.running.clear()
+        for spare in self.spares:
+            spare.conn.close()  # end of file: the spare exits
+        for spare in self.spares:
+            spare.process.join(timeout=KILL_AFTER_S)
+            if spare.process.is_alive():
+                spare.process.kill()
+        self.spares.clear()
         os.close(self._wake_r)
         os.close(self._wake_w)
 
@@ -139,6 +158,7 @@ class JobRunner:
         self._handle_cancels()
         self._enforce_limits()
         self._flush_progress()
+        self._refill_spares()
         if time.monotonic() - self._last_prune > PRUNE_EVERY_S:
             self._prune()
 
@@ -149,26 +169,45 @@ class JobRunner:
                 return
             self._launch(job)
 
-    def _launch(self, job: JobRecord) -> None:
+    def _new_spare(self) -> Spare:
         from backend.jobs.worker import run_job
 
-        task = {"model": job.model, "spec": json.loads(job.spec), "options": json.loads(job.options),
-                "test_models": bool(self.settings.TEST_MODELS)}
-        parent_conn, child_conn = self.ctx.Pipe(duplex=False)
+        parent_conn, child_conn = self.ctx.Pipe(duplex=True)
         flag = self.ctx.RawValue("b", 0)
-        process = self.ctx.Process(target=run_job, args=(child_conn, flag, task), name=f"cranksim-job-{job.id}",
-                                   daemon=True)
+        process = self.ctx.Process(target=run_job, args=(child_conn, flag), name="cranksim-worker", daemon=True)
         try:
             process.start()
-        except Exception as err:
-            log.exception("cannot start a worker process")
-            self.store.finish(job.id, "failed", f"cannot start a worker process: {err}")
-            return
         finally:
             child_conn.close()
-        self.running[job.id] = Running(job=job, process=process, conn=parent_conn, cancel_flag=flag,
+        return Spare(process, parent_conn, flag)
+
+    def _refill_spares(self) -> None:
+        """Keep worker processes ready; one fork per dispatcher step so messages are not held up."""
+        self.spares = [s for s in self.spares if s.process.is_alive()]
+        if not self._stopping and len(self.spares) < min(MAX_SPARES, self.workers):
+            try:
+                self.spares.append(self._new_spare())
+            except Exception:
+                log.exception("cannot start a worker process")
+
+    def _launch(self, job: JobRecord) -> None:
+        task = {"model": job.model, "spec": json.loads(job.spec), "options": json.loads(job.options),
+                "test_models": bool(self.settings.TEST_MODELS)}
+        while True:
+            try:
+                spare = self.spares.pop() if self.spares else self._new_spare()
+            except Exception as err:
+                log.exception("cannot start a worker process")
+                self.store.finish(job.id, "failed", f"cannot start a worker process: {err}")
+                return
+            try:
+                spare.conn.send(task)
+                break
+            except OSError:  # that spare died meanwhile: take another
+                spare.conn.close()
+        self.running[job.id] = Running(job=job, process=spare.process, conn=spare.conn, cancel_flag=spare.cancel_flag,
                                        started_wall=job.started_at or time.time())
-        self.store.set_worker(job.id, process.pid)
+        self.store.set_worker(job.id, spare.process.pid)
 
     def _receive(self, job_id: str, run: Running) -> None:
         while True:

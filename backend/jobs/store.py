@@ -45,7 +45,8 @@ CREATE INDEX IF NOT EXISTS jobs_hash ON jobs (hash, status);
 CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, seq);
 """
 COLUMNS = ("id, model, spec, options, hash, status, progress, message, created_at, started_at, finished_at,"
-           " timings, attempts, worker_pid, reused_from, result IS NOT NULL")
+           " timings, attempts, worker_pid, reused_from, (result IS NOT NULL OR reused_from IS NOT NULL)")
+FINISHED = "status IN ('succeeded','failed','cancelled')"  # SQL condition of a finished job.
 
 
 @dataclass
@@ -114,7 +115,11 @@ class JobStore:
             return self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
 
     def create_reused(self, model: str, spec: str, options: str, content_hash: str) -> JobRecord | None:
-        """A new job, already succeeded, holding a copy of the newest stored result with this hash; None if none."""
+        """A new job, already succeeded, pointing at the newest stored result with this hash; None if none.
+
+        The result is not copied: reading the new job's result reads the source job's blob (pruning
+        moves the blob to a job that still points at it before deleting the source).
+        """
         job_id = str(uuid.uuid4())
         now = time.time()
         with self._lock:
@@ -125,10 +130,9 @@ class JobStore:
             source = row[0]
             self._db.execute(
                 "INSERT INTO jobs (id, model, spec, options, hash, status, progress, message, created_at,"
-                " started_at, finished_at, timings, reused_from, result)"
-                " SELECT ?, ?, ?, ?, ?, 'succeeded', 1, ?, ?, ?, ?, '{}', ?, result FROM jobs WHERE id=?",
+                " started_at, finished_at, reused_from) VALUES (?,?,?,?,?,'succeeded',1,?,?,?,?,?)",
                 (job_id, model, spec, options, content_hash, f"reused the stored result of job {source}",
-                 now, now, now, source, source))
+                 now, now, now, source))
             return self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
 
     def get(self, job_id: str) -> JobRecord | None:
@@ -146,7 +150,8 @@ class JobStore:
     def result(self, job_id: str) -> bytes | None:
         """The compressed result JSON, or None."""
         with self._lock:
-            row = self._db.execute("SELECT result FROM jobs WHERE id=?", (job_id,)).fetchone()
+            row = self._db.execute("SELECT COALESCE(j.result, src.result) FROM jobs j LEFT JOIN jobs src"
+                                   " ON src.id = j.reused_from WHERE j.id=?", (job_id,)).fetchone()
         return row[0] if row else None
 
     def counts(self) -> dict[str, int]:
@@ -216,16 +221,30 @@ class JobStore:
 
     def prune(self, max_age_days: float, max_count: int) -> int:
         """Delete finished jobs older than ``max_age_days`` and beyond the newest ``max_count`` (0: no limit)."""
-        deleted = 0
+        conditions, args = [], []
+        if max_age_days > 0:
+            conditions.append("finished_at < ?")
+            args.append(time.time() - max_age_days * 86400.0)
+        if max_count > 0:
+            conditions.append(f"seq NOT IN (SELECT seq FROM jobs WHERE {FINISHED} ORDER BY seq DESC LIMIT ?)")
+            args.append(max_count)
+        if not conditions:
+            return 0
+        doomed = f"SELECT id FROM jobs WHERE {FINISHED} AND ({' OR '.join(conditions)})"
         with self._lock:
-            if max_age_days > 0:
-                cutoff = time.time() - max_age_days * 86400.0
-                deleted += self._db.execute(
-                    "DELETE FROM jobs WHERE status IN ('succeeded','failed','cancelled') AND finished_at<?",
-                    (cutoff,)).rowcount
-            if max_count > 0:
-                deleted += self._db.execute(
-                    "DELETE FROM jobs WHERE status IN ('succeeded','failed','cancelled') AND seq NOT IN"
-                    " (SELECT seq FROM jobs WHERE status IN ('succeeded','failed','cancelled')"
-                    " ORDER BY seq DESC LIMIT ?)", (max_count,)).rowcount
+            self._db.execute("BEGIN IMMEDIATE")
+            try:
+                self._db.execute("CREATE TEMP TABLE IF NOT EXISTS doomed (id TEXT PRIMARY KEY)")
+                self._db.execute("DELETE FROM doomed")
+                self._db.execute(f"INSERT INTO doomed {doomed}", args)
+                # a kept job that reuses a doomed job's result gets the blob itself (reused_from stays, for the record)
+                self._db.execute(
+                    "UPDATE jobs SET result=(SELECT src.result FROM jobs src WHERE src.id=jobs.reused_from)"
+                    " WHERE result IS NULL AND reused_from IN (SELECT id FROM doomed)"
+                    " AND id NOT IN (SELECT id FROM doomed)")
+                deleted = self._db.execute("DELETE FROM jobs WHERE id IN (SELECT id FROM doomed)").rowcount
+                self._db.execute("COMMIT")
+            except Exception:
+                self._db.execute("ROLLBACK")
+                raise
         return deleted

@@ -1,7 +1,8 @@
 """What runs inside a worker process: one job, then the process exits.
 
 The forkserver imports this module once (with numpy, the engines and every available model), so
-starting a job costs a fork, not an interpreter start. Messages to the dispatcher over a pipe:
+a worker process costs a fork, not an interpreter start; and the dispatcher forks it before a job
+needs it, so a job starts with one message. Messages to the dispatcher over a pipe:
 ``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
 compressed_result_or_None, timings)``. The progress callback returns False (cooperative
 cancellation) once the dispatcher raises the shared cancel flag or the server process is gone.
@@ -46,8 +47,18 @@ def encode_result(result: dict) -> bytes:
     return zlib.compress(text.encode(), ZLIB_LEVEL)
 
 
-def run_job(conn, cancel_flag, task: dict) -> None:
-    """Run ``task`` (``model``, ``spec``, ``options``, ``test_models``) and report over ``conn``."""
+def run_job(conn, cancel_flag) -> None:
+    """Wait for one task (``model``, ``spec``, ``options``, ``test_models``) on ``conn``, run it, report, exit.
+
+    The process is started before there is a job for it (a spare), so a job starts without a fork.
+    End of file or None on ``conn`` means no job: the process just exits.
+    """
+    try:
+        task = conn.recv()
+    except (EOFError, OSError):
+        return
+    if task is None:
+        return
     t0 = time.perf_counter()
     conn.send(("started", os.getpid()))
     parent = os.getppid()

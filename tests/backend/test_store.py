@@ -61,7 +61,7 @@ def test_clean_stop_requeues_without_counting(tmp_path):
     assert job.status == "queued" and job.attempts == 0 and job.started_at is None
 
 
-def test_reuse_copies_the_newest_succeeded_result(tmp_path):
+def test_reuse_points_at_the_newest_succeeded_result(tmp_path):
     store = JobStore(tmp_path / "jobs.sqlite")
     assert store.create_reused("kinetostatic", "{}", "{}", "abc") is None
     job_id = new(store, "abc")
@@ -83,3 +83,15 @@ def test_prune_by_count_and_age_keeps_unfinished(tmp_path):
     store._db.execute("UPDATE jobs SET finished_at=? WHERE id=?", (time.time() - 40 * 86400, ids[2]))
     assert store.prune(30, 0) == 1 and store.get(ids[2]) is None
     assert store.list(10, 0)[1] == 2
+
+
+def test_prune_keeps_the_result_of_a_job_that_reuses_a_pruned_one(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    source = new(store, "abc")
+    store.claim_next()
+    store.finish(source, "succeeded", "", zlib.compress(b'{"x": 2}'))
+    reused = store.create_reused("kinetostatic", "{}", "{}", "abc")
+    assert store.prune(0, 1) == 1 and store.get(source) is None
+    job = store.get(reused.id)
+    assert job.has_result and job.reused_from == source
+    assert zlib.decompress(store.result(reused.id)) == b'{"x": 2}'
