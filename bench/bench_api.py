@@ -108,6 +108,7 @@ def concurrent(client: httpx.Client, url: str, spec: dict, n: int) -> None:
     print(f"  statuses {statuses}; distinct ids {len(set(ids))}; jobs in the store {before} -> {after}")
     assert statuses["succeeded"] == n and lost == 0 and after - before == n, "jobs lost or failed"
     print("  " + summary("POST latency (under load)", [dt for _, dt in posted]))
+    print(f"  server time per submission (posting wall / jobs): {t_posted / n * 1e3:.2f} ms")
     finished = sorted(ts(j["finished_at"]) for j in jobs)
     pickup = []
     for j in jobs:

@@ -302,3 +302,16 @@ def test_openapi_documents_the_contract(client):
         assert path in paths
     assert "delete" in paths["/api/jobs/{job_id}"]
     assert client.get("/docs").status_code == 200
+
+
+def test_a_broken_model_module_is_left_out_not_fatal(client, monkeypatch, tmp_path, spec):
+    from engines.models import MODELS, ModelEntry
+
+    (tmp_path / "cranksim_broken_model.py").write_text("raise RuntimeError('half-written module')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setitem(MODELS, "broken", ModelEntry("cranksim_broken_model", "X", "run", "broken"))
+    names = [m["name"] for m in client.get("/api/models").json()]
+    assert "kinetostatic" in names and "broken" not in names
+    r = client.post("/api/jobs", json={"model": "broken", "spec": spec})
+    assert_error_shape(r, 422)
+    assert submit(client, spec)["status"] in ("queued", "succeeded")

@@ -2,9 +2,10 @@ import dataclasses
 
 from fastapi import APIRouter
 
+from backend.jobs.catalog import available_models
 from backend.jobs.hashing import normalised_options
 from backend.schemas.info import ModelPublic
-from engines.models import MODELS, available_models
+from engines.models import MODELS
 
 router = APIRouter(prefix="/models", tags=["models"])
 
