@@ -37,17 +37,17 @@ from engines.mbs import (
     AngularVelocityDriver,
     DistanceConstraint,
     FixedJoint,
+    Fourier,
     Moment,
     MultibodySystem,
     PointForce,
     PrismaticJoint,
+    Ramp,
     RevoluteJoint,
     RigidBody,
     RotationalSpringDamper,
     simulate,
 )
-from engines.mbs.generalized_alpha import augmented_solve
-from engines.mbs.results import joint_reactions
 from engines.results import ModelResult, failed
 from engines.signals import free_force_scalars, torque_scalars
 
@@ -123,21 +123,21 @@ def _rot(angle: float, x: float, y: float) -> tuple[float, float]:
     return c * x - s * y, s * x + c * y
 
 
-def _gas_force_function(spec: Cranktrain, k: int, crank_index: int, offset_rad: float):
-    """F_G(t, q, v) of cylinder k from the angle of its crank body (cumulative, so four-stroke works)."""
-    curve = gas_curve(spec.gas, spec.cycle, spec.speed_rpm)
-    area = spec.geometry.piston_area_m2
-    p_cc = spec.gas.crankcase_pressure_pa
-    shift_deg = 360.0 - spec.cylinders[k].firing_deg
+def gas_force_law(spec: Cranktrain, k: int, offset_rad: float) -> Fourier | None:
+    """The gas force of cylinder k (0-based) as a Fourier law of the angle of its crank body.
+
+    ``F_G = (p(a) - p_crankcase) A`` with the cylinder's cycle angle ``a = shaft angle + 360 - firing_deg``
+    and the shaft angle ``theta_crank - offset_rad``: the GasCurve's series scaled by the piston area,
+    ``scale = 360 / cycle_deg`` (0.5 for four-stroke), ``phase = offset_rad - radians(360 - firing_deg)``.
+    None for ``gas.kind == 'none'``."""
     if spec.gas.kind == "none":
         return None
-    to_deg = 180.0 / math.pi
-
-    def force(t, q, v):
-        shaft_deg = (q[crank_index] - offset_rad) * to_deg
-        return float((curve.pressure_pa(np.array([shaft_deg + shift_deg]))[0] - p_cc) * area)
-
-    return force
+    curve = gas_curve(spec.gas, spec.cycle, spec.speed_rpm)
+    area = spec.geometry.piston_area_m2
+    shift_rad = math.radians(360.0 - spec.cylinders[k].firing_deg)
+    return Fourier(body=f"crank{k + 1}", mean=(curve.mean_pa - spec.gas.crankcase_pressure_pa) * area,
+                   cos=tuple(curve.cos_pa * area), sin=tuple(curve.sin_pa * area), scale=360.0 / spec.cycle_deg,
+                   phase=offset_rad - shift_rad)
 
 
 def build_model(spec: Cranktrain, omega0: float, options, load: Moment | None = None) -> CranktrainModel:
@@ -191,13 +191,12 @@ def build_model(spec: Cranktrain, omega0: float, options, load: Moment | None = 
             s.add_joint(RevoluteJoint(f"big_end{k}", body_i=f"crank{k}", body_j=f"rod{k}", point_j=(-c, 0.0)))
             s.add_joint(RevoluteJoint(f"small_end{k}", body_i=f"piston{k}", body_j=f"rod{k}", point_j=(l - c, 0.0)))
 
-    # Gas forces need the crank coordinate index, known once every body is in.
     for k in range(1, n + 1):
-        function = _gas_force_function(spec, k - 1, s.coordinate_index(f"crank{k}"), float(offsets[k - 1]))
-        if function is not None:
+        law = gas_force_law(spec, k - 1, float(offsets[k - 1]))
+        if law is not None:
             bank = math.radians(spec.cylinders[k - 1].bank_deg)
             s.add_force(PointForce(f"gas{k}", body_i="block", body_j=f"piston{k}",
-                                   direction=(math.sin(bank), -math.cos(bank)), function=function))
+                                   direction=(math.sin(bank), -math.cos(bank)), law=law))
 
     shaft = spec.crankshaft
     stiffness = tuple(c * options.stiffness_factor for c in shaft.stiffness_nm_per_rad)
@@ -260,40 +259,6 @@ class _Histories:
     signals: dict[str, np.ndarray]  # name -> (N,) or (k, N)
 
 
-class _Recovered:
-    """A simulation's rows with velocities, accelerations and multipliers recomputed from the index-1
-    equations at each row: ``G v = -g_t`` (velocity projection), then
-    ``[[M, G^T], [G, 0]] [q''; lam] = [f; -(dG/dq v) v]``. The index-3 generalized-alpha multipliers
-    carry an O(h) error that builds up over the run (0.4 % of the free-force amplitude at
-    400 steps/rev); these agree with the positions to round-off (exact for a driven shaft)."""
-
-    def __init__(self, sim):
-        assembly = sim.assembly
-        mass = np.diag(assembly.mass)
-        self.t, self.q = sim.t, sim.q
-        self.v, self.a, self.lam = np.empty_like(sim.v), np.empty_like(sim.a), np.empty_like(sim.lam)
-        for i, (t, q, v) in enumerate(zip(sim.t, sim.q, sim.v, strict=True)):
-            _, G, gt, _, _ = assembly.constraints(q, t)
-            G = G[:, : assembly.n]
-            v, _ = augmented_solve(mass, G, mass @ v, -gt)
-            _, _, _, _, conv = assembly.constraints(q, t, v=v)
-            f, _, _ = assembly.forces(q, v, t)
-            self.v[i] = v
-            self.a[i], self.lam[i] = augmented_solve(mass, G, f[: assembly.n], -conv)
-        self.assembly = assembly
-        self.reactions = joint_reactions(assembly, self.q, self.lam)
-        self._index = assembly.coordinate_index
-
-    def coordinate(self, body, coordinate="theta"):
-        return self.q[:, self._index[(body, coordinate)]]
-
-    def velocity(self, body, coordinate="theta"):
-        return self.v[:, self._index[(body, coordinate)]]
-
-    def reaction(self, joint):
-        return self.reactions[joint]
-
-
 def _shaft_histories(model: CranktrainModel, sim) -> _Histories:
     """Crank speeds, section twists and moments against the shaft angle."""
     n = model.spec.n_cylinders
@@ -330,8 +295,8 @@ def _histories(model: CranktrainModel, sim) -> _Histories:
         bearing, liner = sim.reaction(f"bearing{k}"), sim.reaction(f"liner{k}")
         fx, fy = bearing.fx + liner.fx, bearing.fy + liner.fy
         if f"gas{k}" in system.forces:
-            function = system.forces[f"gas{k}"].function
-            gas = np.array([function(t, q, v) for t, q, v in zip(sim.t, sim.q, sim.v, strict=True)])
+            force = system.forces[f"gas{k}"]
+            gas = force.value + force.law.value(sim.coordinate(force.law.body))
             fx, fy = fx - gas * math.sin(bank), fy + gas * math.cos(bank)
         block_vertical.append(fy)
         block_horizontal.append(-fx)
@@ -374,15 +339,17 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     step = revolution_s / options.steps_per_rev
     t_end = options.total_cycles * cycle_rev * revolution_s + 4 * step  # a little past the last cycle
     started = time.perf_counter()
+    # recover_multipliers: the index-3 multipliers carry an O(h) error of 0.4 % of the free-force amplitude
+    # at 400 steps/rev; the index-1 values at the stored positions agree with them to round-off.
     sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
-                   progress=_progress_adapter(progress, "mbs"))
+                   progress=_progress_adapter(progress, "mbs"), recover_multipliers=True)
     wall = time.perf_counter() - started
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations,
              "factorizations": sim.stats.factorizations, "solve_wall_s": wall, "initial_speed_rad_s": omega0}
     if not sim.success:
         return ModelResult(model="mbs", spec=spec, status="failed" if sim.status == "failed" else "cancelled",
                            message=f"multibody integration {sim.status}: {sim.message}", scalars=stats)
-    h = _histories(model, _Recovered(sim))
+    h = _histories(model, sim)
     cycle = math.radians(spec.cycle_deg)
     reached = h.shaft_rad[-1] / cycle
     if reached < options.total_cycles:
@@ -488,7 +455,9 @@ class RunupOptions:
         return False
 
 
-def _runup_load(spec: Cranktrain, options: RunupOptions, crank1_index: int, duration_s: float) -> Moment:
+def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Moment:
+    """The load on crank 1 during the run-up: a constant reduced load, or the drive
+    ``M = -mean + J slope + D (w_from + slope min(t, T) - omega)`` as the built-in ramp law."""
     mean = float(mean_gas_moment_nm(spec).sum())
     if options.mode == "reduced_load":
         return Moment("load", body="crank1", value=-options.load_fraction * mean)
@@ -499,12 +468,8 @@ def _runup_load(spec: Cranktrain, options: RunupOptions, crank1_index: int, dura
     w_from, w_to = options.speed_from_rpm * math.pi / 30.0, options.speed_to_rpm * math.pi / 30.0
     slope = (w_to - w_from) / duration_s
     feed_forward = inertia * slope  # moment that accelerates the rigid shaft along the ramp
-
-    def drive(t, q, v):
-        reference = w_from + slope * min(t, duration_s)
-        return -mean + feed_forward + damping * (reference - v[crank1_index])
-
-    return Moment("load", body="crank1", function=drive)
+    return Moment("load", body="crank1", value=-mean + feed_forward + damping * w_from, damping=damping,
+                  law=Ramp(slope=damping * slope, until=duration_s))
 
 
 def _window_amplitudes(h: _Histories, cycle: float, sections: int) -> dict[str, np.ndarray]:
@@ -534,9 +499,7 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     duration = (options.speed_to_rpm - options.speed_from_rpm) / options.rate_rpm_per_s
     if options.mode == "reduced_load":
         duration = options.max_time_s
-    probe = build_model(spec, omega0, options, load=Moment("load", body="crank1"))
-    crank1 = probe.system.coordinate_index("crank1")
-    model = build_model(spec, omega0, options, load=_runup_load(spec, options, crank1, duration))
+    model = build_model(spec, omega0, options, load=_runup_load(spec, options, duration))
     step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
 
     def report(t, fraction):

@@ -10,7 +10,8 @@ module                   job
 ``constants.py``         legal string flags and integer element codes (single source)
 ``bodies.py``            ``RigidBody`` (mass, inertia about the CoM, initial pose and velocity)
 ``joints.py``            revolute, prismatic, fixed, angular-velocity driver, distance constraint
-``forces.py``            moment, rotational/translational spring-damper, point force
+``forces.py``            moment, rotational/translational spring-damper, point force; built-in
+                         magnitude laws ``Ramp`` (time ramp) and ``Fourier`` (series of a body angle)
 ``kernels.py``           element residuals with analytic Jacobians and Hessians (shared source of
                          the numpy and the compiled path)
 ``system.py``            ``MultibodySystem`` (model by name) and ``Assembly`` (flat tables, numpy
@@ -26,7 +27,7 @@ module                   job
 from .batch import simulate_batch
 from .bodies import RigidBody
 from .constants import GROUND
-from .forces import Moment, PointForce, RotationalSpringDamper, TranslationalSpringDamper
+from .forces import Fourier, Moment, PointForce, Ramp, RotationalSpringDamper, TranslationalSpringDamper
 from .generalized_alpha import chung_hulbert
 from .integrator import simulate
 from .joints import AngularVelocityDriver, DistanceConstraint, FixedJoint, PrismaticJoint, RevoluteJoint
@@ -39,11 +40,13 @@ __all__ = [
     "Assembly",
     "DistanceConstraint",
     "FixedJoint",
+    "Fourier",
     "JointReaction",
     "Moment",
     "MultibodySystem",
     "PointForce",
     "PrismaticJoint",
+    "Ramp",
     "RevoluteJoint",
     "RigidBody",
     "RotationalSpringDamper",

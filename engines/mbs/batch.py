@@ -23,7 +23,7 @@ from .integrator import TIME_EPS, _compiled_result, _failed_at_start, numba_avai
 from .results import SolverStatistics
 from .system import Assembly, MultibodySystem
 
-SHARED_TABLES = ("c_type", "c_idx", "c_row", "c_neq", "f_type", "f_law", "f_idx")  # must agree
+SHARED_TABLES = ("c_type", "c_idx", "c_row", "c_neq", "f_type", "f_law", "f_idx", "f_lidx")  # must agree
 
 
 def simulate_batch(
@@ -79,6 +79,7 @@ def simulate_batch(
     grav = np.stack([a.gravity_force for a in assemblies])
     c_par = np.stack([a.c_par for a in assemblies])
     f_par = np.stack([a.f_par for a in assemblies])
+    f_ldata = np.stack([a.f_ldata for a in assemblies])
     rows_max = nsteps // store_every + 2
     out_q, out_v, out_a = (np.zeros((V, rows_max, n)) for _ in range(3))
     out_lam = np.zeros((V, rows_max, m))
@@ -88,8 +89,8 @@ def simulate_batch(
     written = np.zeros(V, dtype=np.int64)
     coef = np.array([am, af, beta, gamma, h, newton_atol, newton_rtol])
     advance_batch(mass, grav, ref.c_type, ref.c_idx, ref.c_row, ref.c_neq, c_par, ref.f_type, ref.f_law,
-                  ref.f_idx, f_par, coef, t_start, nsteps, store_every, *stack, out_q, out_v, out_a,
-                  out_lam, stats, codes, done, written)
+                  ref.f_idx, f_par, ref.f_lidx, f_ldata, coef, t_start, nsteps, store_every, *stack, out_q,
+                  out_v, out_a, out_lam, stats, codes, done, written)
     results = []
     for k, asm in enumerate(assemblies):
         if k in failed:

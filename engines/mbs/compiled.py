@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS
+from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, LAW_FOURIER
 from .generalized_alpha import DIVERGENCE_RATE, NEWTON_MAXITER, REFRESH_RATE, SINGULAR_RCOND
-from .kernels import constraint_kernel, force_kernel
+from .kernels import constraint_kernel, force_kernel, fourier_law
 
 
 @njit(cache=True)
@@ -78,11 +78,11 @@ def lu_solve(LU, piv, b):
 
 
 @njit(cache=True)
-def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
               q, v, qdd, lam, t, bp, gp, res, S, build, work):
     """Residual ``[M qdd + G^T lam - f; g / bp]`` and, if ``build``, the iteration matrix S."""
     n = mass.shape[0]
-    qpad, vpad, qe, ve, ge, Ge, He, gte, Qe, Kq, Kv = work
+    qpad, vpad, qe, ve, ge, Ge, He, gte, Qe, Kq, Kv, U = work
     for k in range(n):
         qpad[k] = q[k]
         vpad[k] = v[k]
@@ -124,7 +124,13 @@ def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_i
         Qe[:] = 0.0
         Kq[:, :] = 0.0
         Kv[:, :] = 0.0
-        force_kernel(f_type[e], f_law[e], f_par[e], qe, ve, t, 0.0, Qe, Kq, Kv)
+        U[:] = 0.0
+        ext = 0.0
+        slope = 0.0
+        ref = f_lidx[e, 0]
+        if f_law[e] == LAW_FOURIER:
+            ext, slope = fourier_law(f_ldata, f_lidx[e, 1], f_lidx[e, 2], qpad[ref])
+        force_kernel(f_type[e], f_law[e], f_par[e], qe, ve, t, ext, Qe, Kq, Kv, U)
         for a in range(6):
             ia = f_idx[e, a]
             if ia < n:
@@ -134,10 +140,12 @@ def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_i
                         ib = f_idx[e, b]
                         if ib < n:
                             S[ia, ib] -= bp * Kq[a, b] + gp * Kv[a, b]
+                    if ref < n:
+                        S[ia, ref] -= bp * U[a] * slope
 
 
 @njit(cache=True)
-def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
             coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
             out_q, out_v, out_qdd, out_lam, stats):
     """Advance ``nsteps`` fixed steps in place; return ``(code, steps_done, rows_written)``.
@@ -153,7 +161,7 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
     gp = h * gamma * (1.0 - af) / (1.0 - am)
     ap = (1.0 - af) / (1.0 - am)
     work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
-            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)))
+            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6))
     res = np.zeros(N)
     q1 = np.zeros(n)
     v1 = np.zeros(n)
@@ -177,8 +185,8 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
                 lam1[k] = 2.0 * lam[k] - lam_prev[k] if flags[0] else lam[k]
             fresh = False
             if not flags[1] or flags[2]:
-                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
-                          q1, v1, qdd1, lam1, t1, bp, gp, res, S, True, work)
+                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, S, True, work)
                 stats[1] += 1
                 flags[2] = 0
                 if not lu_factor(S, piv):
@@ -191,8 +199,8 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             rate = 0.0
             finite = True
             for _ in range(NEWTON_MAXITER):
-                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
-                          q1, v1, qdd1, lam1, t1, bp, gp, res, S, False, work)
+                _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, S, False, work)
                 for k in range(N):
                     if not np.isfinite(res[k]):
                         finite = False
@@ -257,7 +265,7 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
 
 
 @njit(cache=True, parallel=True)
-def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par,
+def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
                   coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
                   out_q, out_v, out_qdd, out_lam, stats, codes, done, written):
     """``advance`` for V variants at once: every array gains a leading axis of length V
@@ -265,9 +273,9 @@ def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law,
     ``t0`` are shared)."""
     for k in prange(mass.shape[0]):
         code, steps, rows = advance(mass[k], grav[k], c_type, c_idx, c_row, c_neq, c_par[k], f_type, f_law,
-                                    f_idx, f_par[k], coef, t0, nsteps, store_every, q[k], v[k], a[k], qdd[k],
-                                    lam[k], qdd_prev[k], lam_prev[k], flags[k], S[k], piv[k], out_q[k],
-                                    out_v[k], out_qdd[k], out_lam[k], stats[k])
+                                    f_idx, f_par[k], f_lidx, f_ldata[k], coef, t0, nsteps, store_every, q[k], v[k],
+                                    a[k], qdd[k], lam[k], qdd_prev[k], lam_prev[k], flags[k], S[k], piv[k],
+                                    out_q[k], out_v[k], out_qdd[k], out_lam[k], stats[k])
         codes[k] = code
         done[k] = steps
         written[k] = rows
@@ -297,6 +305,90 @@ def _reactions(c_type, c_idx, c_row, c_neq, c_par, q, lam, out):
                 out[s, e, a] = acc
 
 
+@njit(cache=True)
+def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
+             t, q, v, out_v, out_a, out_lam):
+    """Index-1 velocities, accelerations and multipliers at every row (see ``consistent_rows``)."""
+    n = mass.shape[0]
+    N = n + out_lam.shape[1]
+    work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
+            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6))
+    qpad, vpad, qe, ve, ge, Ge, He, gte = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
+    S = np.zeros((N, N))
+    piv = np.zeros(N, dtype=np.int64)
+    rhs = np.zeros(N)
+    res = np.zeros(N)
+    zeros_n = np.zeros(n)
+    zeros_m = np.zeros(N - n)
+    for s in range(q.shape[0]):
+        S[:, :] = 0.0
+        for k in range(n):
+            S[k, k] = mass[k]
+            rhs[k] = mass[k] * v[s, k]
+            qpad[k] = q[s, k]
+        qpad[n] = 0.0
+        for e in range(c_type.shape[0]):
+            for a in range(6):
+                qe[a] = qpad[c_idx[e, a]]
+            ge[:] = 0.0
+            Ge[:, :] = 0.0
+            He[:, :, :] = 0.0
+            gte[:] = 0.0
+            constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
+            for k in range(c_neq[e]):
+                r = n + c_row[e] + k
+                rhs[r] = -gte[k]
+                for a in range(6):
+                    ia = c_idx[e, a]
+                    if ia < n:
+                        S[r, ia] += Ge[k, a]
+                        S[ia, r] += Ge[k, a]
+        if not lu_factor(S, piv):
+            for k in range(n):
+                out_v[s, k] = np.nan
+                out_a[s, k] = np.nan
+            out_lam[s, :] = np.nan
+            continue
+        lu_solve(S, piv, rhs)
+        for k in range(n):
+            out_v[s, k] = rhs[k]
+            vpad[k] = rhs[k]
+        vpad[n] = 0.0
+        # forces at the projected velocities: _evaluate with qdd = lam = 0 leaves res[:n] = -f
+        _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
+                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, S, False, work)
+        for k in range(n):
+            rhs[k] = -res[k]
+        for e in range(c_type.shape[0]):
+            for a in range(6):
+                qe[a] = qpad[c_idx[e, a]]
+                ve[a] = vpad[c_idx[e, a]]
+            He[:, :, :] = 0.0
+            constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
+            for k in range(c_neq[e]):
+                conv = 0.0
+                for a in range(6):
+                    for b in range(6):
+                        conv += ve[a] * He[k, a, b] * ve[b]
+                rhs[n + c_row[e] + k] = -conv
+        lu_solve(S, piv, rhs)
+        for k in range(n):
+            out_a[s, k] = rhs[k]
+        for k in range(N - n):
+            out_lam[s, k] = rhs[n + k]
+
+
+def compiled_consistent_rows(assembly, t, q, v):
+    """Compiled ``generalized_alpha.consistent_rows``: ``(v, a, lam)`` of shapes (N, n), (N, n), (N, m)."""
+    t = np.ascontiguousarray(t, dtype=float)
+    q = np.ascontiguousarray(q, dtype=float)
+    v = np.ascontiguousarray(v, dtype=float)
+    out_v, out_a = np.empty_like(q), np.empty_like(q)
+    out_lam = np.empty((q.shape[0], assembly.m))
+    _recover(*tables(assembly), t, q, v, out_v, out_a, out_lam)
+    return out_v, out_a, out_lam
+
+
 def compiled_reactions(assembly, q, lam):
     """Compiled ``results.generalized_reactions``: (N, J, 6) array of ``-G_e^T lambda_e``."""
     out = np.zeros((q.shape[0], assembly.c_type.shape[0], 6))
@@ -309,7 +401,8 @@ def compiled_reactions(assembly, q, lam):
 def tables(assembly):
     """The arrays ``advance`` reads, in its argument order."""
     return (assembly.mass, assembly.gravity_force, assembly.c_type, assembly.c_idx, assembly.c_row,
-            assembly.c_neq, assembly.c_par, assembly.f_type, assembly.f_law, assembly.f_idx, assembly.f_par)
+            assembly.c_neq, assembly.c_par, assembly.f_type, assembly.f_law, assembly.f_idx, assembly.f_par,
+            assembly.f_lidx, assembly.f_ldata)
 
 
 def new_workspace(assembly, state, a0):
@@ -325,7 +418,7 @@ def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_e
     import math
 
     from .generalized_alpha import chung_hulbert, starting_acceleration
-    from .integrator import PROGRESS_CHUNK, TIME_EPS, _compiled_result
+    from .integrator import MIN_CHUNK, PROGRESS_CALLS, PROGRESS_CHUNK, TIME_EPS, _compiled_result
     from .results import SolverStatistics
 
     span = t_end - t0
@@ -337,7 +430,7 @@ def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_e
     ws = new_workspace(assembly, state0, a0)
     coef = np.array([am, af, beta, gamma, h, atol, rtol])
     n, m = assembly.n, assembly.m
-    chunk = nsteps if progress is None else PROGRESS_CHUNK
+    chunk = nsteps if progress is None else min(PROGRESS_CHUNK, max(MIN_CHUNK, -(-nsteps // PROGRESS_CALLS)))
     chunk -= chunk % store_every if chunk > store_every else 0  # chunk borders on stored steps
     rows_max = nsteps // store_every + 2 + nsteps // max(chunk, 1)
     out_q, out_v, out_a, out_lam = (np.zeros((rows_max, k)) for k in (n, n, n, m))

@@ -120,6 +120,44 @@ def consistent_initial_state(assembly, t0: float):
     return q, v, qdd, lam
 
 
+def consistent_rows(assembly, t, q, v):
+    """Velocities, accelerations and multipliers consistent with the positions of every row.
+
+    Per row (time ``t[i]``, positions ``q[i]``): the velocities are projected in the mass metric onto
+    ``G v + g_t = 0``, then ``[[M, G^T], [G, 0]] [qdd; lam] = [f(q, v, t); -(dG/dq v) v]`` (the
+    index-1 equations; one factorization per row serves both solves). The index-3 multipliers of
+    generalized-alpha carry an O(h) error that these do not have (``integrator`` contract, rule 4).
+
+    Parameters
+    ----------
+    t : (N,), q, v : (N, n) arrays
+
+    Returns
+    -------
+    v, qdd : (N, n) arrays, lam : (N, m) array; NaN rows where the system is singular.
+    """
+    n, m = assembly.n, assembly.m
+    mass = assembly.mass
+    out_v, out_a, out_lam = np.empty((len(t), n)), np.empty((len(t), n)), np.empty((len(t), m))
+    for i in range(len(t)):
+        _, G, gt, _, _ = assembly.constraints(q[i], t[i])
+        S = np.zeros((n + m, n + m))
+        S[:n, :n] = np.diag(mass)
+        S[:n, n:] = G.T
+        S[n:, :n] = G
+        try:
+            lu = _factor(S)
+        except SingularSystemError:
+            out_v[i], out_a[i], out_lam[i] = np.nan, np.nan, np.nan
+            continue
+        vi = lu_solve(lu, np.concatenate([mass * v[i], -gt]), check_finite=False)[:n]
+        _, _, _, _, conv = assembly.constraints(q[i], t[i], v=vi)
+        f, _, _ = assembly.forces(q[i], vi, t[i])
+        x = lu_solve(lu, np.concatenate([f, -conv]), check_finite=False)
+        out_v[i], out_a[i], out_lam[i] = vi, x[:n], x[n:]
+    return out_v, out_a, out_lam
+
+
 def starting_acceleration(assembly, t0, q, v, qdd, delta):
     """Starting value ``a_0 = qdd(t0 + delta)`` of the acceleration-like variable.
 

@@ -6,9 +6,10 @@ Methods (``path``):
 ``numpy``      ``generalized_alpha.py``: Python loop, scipy LU, every element and user function,
                fixed or adaptive step, progress callback after every step
 ``compiled``   ``compiled.py``: the same scheme inside one numba loop (fixed step; no Python
-               user functions); progress callback between chunks of steps
+               user functions — the built-in laws ``Ramp`` and ``Fourier`` run compiled);
+               progress callback between chunks of steps
 ``auto``       ``compiled`` when numba is installed, the step is fixed and the model has no
-               user functions; otherwise ``numpy``. ``result.path`` and ``result.path_note`` say
+               Python user functions; otherwise ``numpy``. ``result.path`` and ``result.path_note`` say
                which ran and why.
 =============  ==============================================================================
 
@@ -27,7 +28,13 @@ Contract
    ``max|dq| <= newton_atol + newton_rtol * max|q_{n+1} - q_n|``.
 4. Output: a ``SimulationResult`` with one row per accepted step plus the initial row
    (``store_every`` keeps every k-th step): ``t, q, v, a (= q''), lam``, joint reactions,
-   ``stats``, ``status``, ``message``, ``path``.
+   ``stats``, ``status``, ``message``, ``path``. The index-3 scheme makes q exact to the Newton
+   tolerance, but its multipliers (and so the reactions) carry an O(h) error (0.4 % of a
+   cranktrain's free-force amplitude at 400 steps/rev) and v satisfies ``G v + g_t = 0`` only to
+   O(h^2). ``recover_multipliers=True`` replaces ``v, a, lam`` of every stored row by the
+   consistent values at its positions (``generalized_alpha.consistent_rows``: velocity
+   projection in the mass metric, then the index-1 equations); the integration itself is
+   unchanged. Cost: one small factorization per stored row (compiled on the compiled path).
 5. Failure is a state, not an exception: a step that does not converge with a fresh iteration
    matrix (fixed step), or whose size falls below ``min_step`` (adaptive), ends the run with
    ``status='failed'`` and a message naming the time and the reason; the rows computed up to
@@ -53,14 +60,21 @@ from .constants import (
     STATUS_FAILED,
     STATUS_SUCCESS,
 )
-from .generalized_alpha import GeneralizedAlphaStepper, SingularSystemError, consistent_initial_state
+from .generalized_alpha import (
+    GeneralizedAlphaStepper,
+    SingularSystemError,
+    consistent_initial_state,
+    consistent_rows,
+)
 from .results import SimulationResult, SolverStatistics
 from .system import Assembly, MultibodySystem
 
 SAFETY = 0.9  # Safety factor of the adaptive step-size controller.
 MIN_FACTOR = 0.2  # Smallest ratio of new to old step size.
 MAX_FACTOR = 2.0  # Largest ratio of new to old step size (generalized-alpha dislikes big jumps).
-PROGRESS_CHUNK = 2000  # Steps between progress callbacks on the compiled path.
+PROGRESS_CHUNK = 2000  # Most steps between progress callbacks on the compiled path ...
+PROGRESS_CALLS = 50  # ... which calls progress at least this often per run (chunks of >= MIN_CHUNK steps).
+MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
 TIME_EPS = 1e-12  # Relative slack when comparing times.
 
 
@@ -92,7 +106,7 @@ def choose_path(assembly, path, adaptive, project_velocities=False):
     if project_velocities:
         reasons.append("velocity projection runs on the numpy path")
     if assembly.has_user_functions:
-        reasons.append("user-function forces are evaluated in Python")
+        reasons.append("user-function forces are Python callables")
     if path == PATH_COMPILED and reasons:
         raise ValueError(f"path='compiled' cannot run: {'; '.join(reasons)}")
     if path == PATH_NUMPY:
@@ -101,7 +115,7 @@ def choose_path(assembly, path, adaptive, project_velocities=False):
         return PATH_NUMPY, "; ".join(reasons)
     if path == PATH_COMPILED:
         return PATH_COMPILED, "requested"
-    return PATH_COMPILED, "numba available, fixed step, no user functions"
+    return PATH_COMPILED, "numba available, fixed step, no Python user functions"
 
 
 def simulate(
@@ -123,6 +137,7 @@ def simulate(
     store_every: int = 1,
     path: str = "auto",
     progress=None,
+    recover_multipliers: bool = False,
 ) -> SimulationResult:
     """Integrate a planar multibody system with generalized-alpha (see the module contract).
 
@@ -154,6 +169,8 @@ def simulate(
     path : {'auto', 'numpy', 'compiled'}
     progress : callable, optional
         ``progress(t, fraction)``; returning False cancels.
+    recover_multipliers : bool
+        Recompute ``v, a, lam`` of the stored rows from the index-1 equations (contract rule 4).
 
     Returns
     -------
@@ -197,15 +214,31 @@ def simulate(
     if run_path == PATH_COMPILED:
         from .compiled import run_compiled
 
-        return run_compiled(
+        result = run_compiled(
             assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
             store_every, progress, note,
         )
-    return _run_numpy(
-        assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,
-        error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
-        project_velocities,
-    )
+    else:
+        result = _run_numpy(
+            assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,
+            error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
+            project_velocities,
+        )
+    if recover_multipliers:
+        recover(result)
+    return result
+
+
+def recover(result: SimulationResult) -> SimulationResult:
+    """Replace ``v, a, lam`` of the rows of ``result`` in place by the consistent index-1 values
+    (contract rule 4), on the path that produced it; returns the result."""
+    if result.path == PATH_COMPILED:
+        from .compiled import compiled_consistent_rows as rows
+    else:
+        rows = consistent_rows
+    result.v, result.a, result.lam = rows(result.assembly, result.t, result.q, result.v)
+    result._reactions = None
+    return result
 
 
 def _failed_at_start(assembly, t0, reason, path, note):

@@ -13,7 +13,14 @@ of mass, ``B s = dA/dtheta s`` (= ``A s`` turned by +90 degrees), ``d = P_j - P_
 Constraint kernel outputs for an element with m equations (caller zeroes them):
 ``g (m,)`` residual, ``G (m, 6)`` Jacobian dg/dqe, ``H (m, 6, 6)`` Hessians d2g_k/dqe2,
 ``gt (m,)`` partial time derivative dg/dt. Force kernel outputs (caller zeroes them):
-``Q (6,)`` generalized applied force, ``dQdq (6, 6)``, ``dQdv (6, 6)``.
+``Q (6,)`` generalized applied force, ``dQdq (6, 6)``, ``dQdv (6, 6)`` and ``U (6,)`` =
+``dQ/d ext``, the generalized direction of a magnitude handed in from outside (``ext``: a user
+function's value, or the Fourier series of ``fourier_law``, whose derivative by its reference
+angle the assembly turns into the column ``U dF/dtheta_ref`` of ``df/dq``).
+
+Magnitude laws (``constants.LAW_*``): a moment's parameter row is ``(value, damping, slope,
+until)`` and its moment ``value [+ slope min(t, until) | + ext] - damping omega_i``; a point
+force's magnitude is its ``value`` (``+ ext`` for ``LAW_FOURIER``, ``= ext`` for ``LAW_USER``).
 """
 
 from __future__ import annotations
@@ -31,7 +38,9 @@ from .constants import (
     F_MOMENT,
     F_ROTATIONAL_SPRING_DAMPER,
     F_TRANSLATIONAL_SPRING_DAMPER,
-    LAW_SPEED,
+    FOURIER_HEADER,
+    LAW_FOURIER,
+    LAW_RAMP,
     LAW_USER,
 )
 
@@ -137,16 +146,47 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
 
 
 @register_jitable
-def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv):
-    """Evaluate one force element; ``ext`` is the user-function value for ``LAW_USER``."""
+def fourier_law(data, start, harmonics, angle):
+    """``(F, dF/dangle)`` of ``F = a0 + sum_k c_k cos(k x) + d_k sin(k x)``, ``x = s (angle - theta0)``.
+
+    ``data[start:]`` holds ``(s, theta0, a0, c_1, d_1, c_2, d_2, ...)`` (``FOURIER_HEADER`` entries,
+    then ``harmonics`` pairs). cos(k x), sin(k x) by the rotation recurrence from cos x, sin x: two
+    transcendental calls per evaluation, the error grows like k * 1e-16.
+    """
+    s = data[start]
+    x = s * (angle - data[start + 1])
+    c1 = math.cos(x)
+    s1 = math.sin(x)
+    ck = c1
+    sk = s1
+    value = data[start + 2]
+    slope = 0.0
+    base = start + FOURIER_HEADER
+    for k in range(harmonics):
+        a = data[base + 2 * k]
+        b = data[base + 2 * k + 1]
+        value += a * ck + b * sk
+        slope += (k + 1) * (b * ck - a * sk)
+        ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+    return value, s * slope
+
+
+@register_jitable
+def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
+    """Evaluate one force element; ``ext`` is the user-function value (``LAW_USER``) or the
+    Fourier series (``LAW_FOURIER``), 0 otherwise."""
     if ftype == F_MOMENT:
+        U[2] = 1.0
         if law == LAW_USER:
             Q[2] = ext
-        elif law == LAW_SPEED:
-            Q[2] = p[0] - p[1] * ve[2]
-            dQdv[2, 2] = -p[1]
-        else:
-            Q[2] = p[0]
+            return
+        value = p[0]
+        if law == LAW_RAMP:
+            value += p[2] * min(t, p[3])
+        elif law == LAW_FOURIER:
+            value += ext
+        Q[2] = value - p[1] * ve[2]
+        dQdv[2, 2] = -p[1]
         return
     if ftype == F_ROTATIONAL_SPRING_DAMPER:
         k = p[0]
@@ -182,9 +222,10 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv):
     if ftype == F_DIRECTION_FORCE:
         ex = ci * p[4] - si * p[5]
         ey = si * p[4] + ci * p[5]
-        force = ext if law == LAW_USER else p[6]
+        force = ext if law == LAW_USER else (p[6] + ext if law == LAW_FOURIER else p[6])
         for a in range(6):
-            Q[a] = force * (colx[a] * ex + coly[a] * ey)
+            U[a] = colx[a] * ex + coly[a] * ey
+            Q[a] = force * U[a]
             # de/dtheta_i = B e = (-ey, ex)
             dQdq[a, 2] += force * (-colx[a] * ey + coly[a] * ex)
         dQdq[2, 2] += force * (ex * asix + ey * asiy)
@@ -198,9 +239,10 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv):
     pxy = -ex * ey / length
     pyy = (1.0 - ey * ey) / length
     if ftype == F_LINE_FORCE:
-        force = ext if law == LAW_USER else p[4]
+        force = ext if law == LAW_USER else (p[4] + ext if law == LAW_FOURIER else p[4])
         for a in range(6):
-            Q[a] = force * (colx[a] * ex + coly[a] * ey)
+            U[a] = colx[a] * ex + coly[a] * ey
+            Q[a] = force * U[a]
             for b in range(6):
                 dQdq[a, b] = force * (
                     colx[a] * (pxx * colx[b] + pxy * coly[b]) + coly[a] * (pxy * colx[b] + pyy * coly[b])

@@ -9,6 +9,10 @@ paths read, plus the numpy-path evaluation of residuals and derivatives:
   and the convective term ``(dG/dq v) v (m,)`` of the acceleration constraint;
 - ``forces(q, v, t)``: ``f (n,)`` with gravity, ``df/dq (n, n)``, ``df/dv (n, n)``.
 
+Magnitude laws with data of their own (``forces.Fourier``) get an integer row in ``f_lidx``
+(reference coordinate, first entry and length of their coefficients in the flat side table
+``f_ldata``), so a series of any length fits beside the fixed-width parameter rows.
+
 Coordinates: body k (0-based, in the order added) owns ``q[3k:3k+3] = (x, y, theta)``.
 Constraint equations are numbered in the order the joints were added.
 """
@@ -26,10 +30,12 @@ from .constants import (
     COORDINATES_PER_BODY,
     FORCE_PARAMETERS,
     GROUND,
+    LAW_FOURIER,
+    LAW_INDEX_COLUMNS,
 )
 from .forces import FORCE_TYPES
 from .joints import JOINT_TYPES, DistanceConstraint
-from .kernels import constraint_kernel, force_kernel
+from .kernels import constraint_kernel, force_kernel, fourier_law
 
 COORDINATE_NAMES = ("x", "y", "theta")  # Order of a body's coordinates.
 
@@ -78,6 +84,8 @@ class MultibodySystem:
         if force.name in self.forces:
             raise ValueError(f"force name {force.name!r} is used twice")
         self._check_bodies(force.name, force.bodies)
+        if force.reference_body is not None:
+            self._check_bodies(force.name, (force.reference_body,))
         self.forces[force.name] = force
         return force.name
 
@@ -127,6 +135,8 @@ class Assembly:
     f_law: np.ndarray  # (F,) magnitude law code
     f_idx: np.ndarray  # (F, 6)
     f_par: np.ndarray  # (F, FORCE_PARAMETERS)
+    f_lidx: np.ndarray = None  # (F, LAW_INDEX_COLUMNS) reference coordinate (n: none), data start, harmonics
+    f_ldata: np.ndarray = None  # (K,) side table of the law data (kernels.fourier_law layout)
     user_functions: tuple = field(default=())  # (F,) callable or None
     coordinate_index: dict = field(default_factory=dict)  # (body, coordinate) -> index
 
@@ -137,6 +147,13 @@ class Assembly:
     @property
     def m(self) -> int:
         return int(self.c_neq.sum())
+
+    def __post_init__(self):
+        if self.f_lidx is None:
+            self.f_lidx = np.zeros((self.f_type.shape[0], LAW_INDEX_COLUMNS), dtype=np.int64)
+            self.f_lidx[:, 0] = self.mass.shape[0]
+        if self.f_ldata is None:
+            self.f_ldata = np.zeros(1)
 
     @property
     def has_user_functions(self) -> bool:
@@ -175,10 +192,16 @@ class Assembly:
             c_rows.append((ctype, idx6(joint.body_i, joint.body_j), row, neq, par, frame))
             row += neq
         f_rows = []
+        law_data = [0.0]  # entry 0 unused: the table is never empty
         for force in system.forces.values():
             bi, bj = force.bodies
             ftype, par = force.kernel(_pose(system, bi), _pose(system, bj))
-            f_rows.append((ftype, force.law(), idx6(bi, bj), par, force.function))
+            lidx = [n, 0, 0]
+            if force.law_code() == LAW_FOURIER:
+                ref = force.reference_body
+                lidx = [COORDINATES_PER_BODY * names.index(ref) + 2, len(law_data), force.law.harmonics]
+                law_data += force.law.data()
+            f_rows.append((ftype, force.law_code(), idx6(bi, bj), par, force.function, lidx))
         coordinate_index = {
             (name, c): 3 * k + i for k, name in enumerate(names) for i, c in enumerate(COORDINATE_NAMES)
         }
@@ -200,6 +223,8 @@ class Assembly:
             f_law=np.array([r[1] for r in f_rows], dtype=np.int64),
             f_idx=np.array([r[2] for r in f_rows], dtype=np.int64).reshape(-1, 6),
             f_par=np.array([r[3] for r in f_rows], dtype=float).reshape(-1, FORCE_PARAMETERS),
+            f_lidx=np.array([r[5] for r in f_rows], dtype=np.int64).reshape(-1, LAW_INDEX_COLUMNS),
+            f_ldata=np.array(law_data, dtype=float),
             user_functions=tuple(r[4] for r in f_rows),
             coordinate_index=coordinate_index,
         )
@@ -242,6 +267,15 @@ class Assembly:
                 ext[e] = float(function(t, q, v))
         return ext
 
+    def law_values(self, q):
+        """Values and reference-angle derivatives of the Fourier laws, two (F,) arrays (0 elsewhere)."""
+        value = np.zeros(self.f_type.shape[0])
+        slope = np.zeros(self.f_type.shape[0])
+        for e in np.flatnonzero(self.f_law == LAW_FOURIER):
+            ref, start, harmonics = self.f_lidx[e]
+            value[e], slope[e] = fourier_law(self.f_ldata, start, harmonics, q[ref])
+        return value, slope
+
     def forces(self, q, v, t):
         """Applied generalized forces ``f (n,)`` and their derivatives ``df/dq, df/dv (n, n)``."""
         n = self.n
@@ -251,19 +285,23 @@ class Assembly:
         dfdq = np.zeros((n + 1, n + 1))
         dfdv = np.zeros((n + 1, n + 1))
         ext = self.user_values(q, v, t)
+        law_value, law_slope = self.law_values(q)
+        ext += law_value
         for e in range(self.f_type.shape[0]):
             idx = self.f_idx[e]
-            Qe, Kq, Kv = np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6))
+            Qe, Kq, Kv, U = np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
             force_kernel(
-                self.f_type[e], self.f_law[e], self.f_par[e], qpad[idx], vpad[idx], t, ext[e], Qe, Kq, Kv
+                self.f_type[e], self.f_law[e], self.f_par[e], qpad[idx], vpad[idx], t, ext[e], Qe, Kq, Kv, U
             )
             np.add.at(f, idx, Qe)
             np.add.at(dfdq, (idx[:, None], idx[None, :]), Kq)
             np.add.at(dfdv, (idx[:, None], idx[None, :]), Kv)
+            if law_slope[e] != 0.0:
+                np.add.at(dfdq, (idx, self.f_lidx[e, 0]), U * law_slope[e])
         return f[:n], dfdq[:n, :n], dfdv[:n, :n]
 
     def with_parameters(self, **arrays) -> Assembly:
-        """Copy with some tables replaced (``mass``, ``c_par``, ``f_par``, ``q0``, ``v0`` ...)."""
+        """Copy with some tables replaced (``mass``, ``c_par``, ``f_par``, ``f_ldata``, ``q0``, ``v0`` ...)."""
         values = dict(self.__dict__)
         for key, value in arrays.items():
             if key not in values:

@@ -47,7 +47,7 @@ def test_auto_path_choice_and_chunked_progress():
     assert res.path == "compiled" and res.status == "success"
     assert calls[-1] == 1.0 and len(calls) >= 2
     res = simulate(slider_crank(419.0), 10 * REV_TIME, REV_TIME / 400, progress=lambda t, f: f < 0.3)
-    assert res.status == "cancelled" and res.t[-1] <= 0.5 * 10 * REV_TIME + 1e-12  # chunks of 2000 steps
+    assert res.status == "cancelled" and res.t[-1] <= 0.5 * 10 * REV_TIME + 1e-12  # progress every 1/50 of the run
 
 
 def test_compiled_failure_is_a_state():

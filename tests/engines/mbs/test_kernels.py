@@ -24,9 +24,10 @@ from engines.mbs.constants import (
     F_TRANSLATIONAL_SPRING_DAMPER,
     FORCE_PARAMETERS,
     LAW_CONSTANT,
+    LAW_RAMP,
     LAW_SPEED,
 )
-from engines.mbs.kernels import constraint_kernel, force_kernel
+from engines.mbs.kernels import constraint_kernel, force_kernel, fourier_law
 
 FD_STEP = 1e-6  # central-difference step [m, rad, s]
 TOL = 1e-6  # see the module docstring
@@ -45,6 +46,7 @@ CONSTRAINTS = {
 FORCES = {
     "moment constant": (F_MOMENT, LAW_CONSTANT, [2.0]),
     "moment speed": (F_MOMENT, LAW_SPEED, [2.0, 0.7]),
+    "moment ramp": (F_MOMENT, LAW_RAMP, [2.0, 0.7, 5.0, 1.0]),
     "rotational spring-damper": (F_ROTATIONAL_SPRING_DAMPER, LAW_CONSTANT, [50.0, 3.0, 0.1]),
     "line force": (F_LINE_FORCE, LAW_CONSTANT, [0.1, 0.05, -0.2, 0.15, 40.0]),
     "direction force": (F_DIRECTION_FORCE, LAW_CONSTANT, [0.1, 0.05, -0.2, 0.15, 0.6, 0.8, 40.0]),
@@ -67,9 +69,9 @@ def _constraint(ctype, p, qe, t):
     return g, G, H, gt
 
 
-def _force(ftype, law, p, qe, ve):
-    Q, dq, dv = np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6))
-    force_kernel(ftype, law, p, qe, ve, 0.3, 0.0, Q, dq, dv)
+def _force(ftype, law, p, qe, ve, t=0.3):
+    Q, dq, dv, U = np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
+    force_kernel(ftype, law, p, qe, ve, t, 0.0, Q, dq, dv, U)
     return Q, dq, dv
 
 
@@ -117,6 +119,33 @@ def test_force_derivatives(name):
     assert_allclose(dQdv, dv_fd, atol=TOL, rtol=TOL)
 
 
+def test_ramp_law_holds_after_its_end_time():
+    ftype, law, values = FORCES["moment ramp"]
+    p = _params(values, FORCE_PARAMETERS)
+    for t, expected in ((0.3, 2.0 + 5.0 * 0.3), (1.0, 7.0), (4.0, 7.0)):
+        assert_allclose(_force(ftype, law, p, QE, VE, t)[0][2], expected - 0.7 * VE[2], rtol=1e-15)
+
+
+def test_fourier_law_against_the_direct_sum_and_its_derivative():
+    """180 harmonics (the longest gas series): the rotation recurrence against cos/sin of every order
+    (agreement ~1e-13 of the coefficient sum) and the analytic slope against central differences
+    (truncation ~1e-12 * k^3 |c_k| ~ 1e-6 of the sum at k = 180, hence the tolerance)."""
+    harmonics = 180
+    c = RNG.standard_normal(harmonics) / np.arange(1, harmonics + 1) ** 2
+    d = RNG.standard_normal(harmonics) / np.arange(1, harmonics + 1) ** 2
+    scale, phase, mean = 0.5, 0.3, 1.7
+    data = np.concatenate([[9.0, 9.0], [scale, phase, mean], np.column_stack([c, d]).ravel()])
+    k = np.arange(1, harmonics + 1)
+    for angle in (0.0, 1.3, -4.0, 2000.7):
+        x = scale * (angle - phase)
+        value, slope = fourier_law(data, 2, harmonics, angle)
+        assert_allclose(value, mean + c @ np.cos(k * x) + d @ np.sin(k * x), atol=1e-12)
+        assert_allclose(slope, scale * (d * k) @ np.cos(k * x) - scale * (c * k) @ np.sin(k * x), atol=1e-11)
+        step = 1e-5
+        fd = (fourier_law(data, 2, harmonics, angle + step)[0] - fourier_law(data, 2, harmonics, angle - step)[0])
+        assert_allclose(slope, fd / (2 * step), atol=1e-5)
+
+
 def test_point_force_is_action_and_reaction():
     """Line and direction forces: the forces on both bodies sum to zero."""
     for name in ("line force", "direction force", "translational spring-damper"):
@@ -132,10 +161,12 @@ def test_assembly_derivatives_against_finite_differences():
         AngularVelocityDriver,
         DistanceConstraint,
         FixedJoint,
+        Fourier,
         Moment,
         MultibodySystem,
         PointForce,
         PrismaticJoint,
+        Ramp,
         RevoluteJoint,
         RigidBody,
         RotationalSpringDamper,
@@ -155,6 +186,13 @@ def test_assembly_derivatives_against_finite_differences():
     s.add_force(PointForce("pf", "b", "d", point_i=(0.0, 0.1), point_j=(0.1, 0.0), value=5.0))
     s.add_force(PointForce("pd", GROUND, "c", point_j=(0.1, 0.0), value=3.0, direction=(0.0, 1.0)))
     s.add_force(TranslationalSpringDamper("tsd", "a", "d", stiffness=20.0, damping=1.0, free_length=0.1))
+    # built-in laws: the Fourier laws read the angle of a body the element does not act on
+    s.add_force(Moment("ramp", body="b", value=1.0, damping=0.2, law=Ramp(slope=3.0, until=1.0)))
+    series = Fourier(body="c", mean=2.0, cos=(1.0, -0.5, 0.3), sin=(0.2, 0.4, -0.1), scale=0.5, phase=0.4)
+    s.add_force(Moment("mf", body="a", damping=0.1, law=series))
+    s.add_force(PointForce("gas", "a", "b", point_i=(0.1, 0.0), value=1.0, direction=(0.0, 1.0),
+                           law=Fourier(body="d", mean=5.0, cos=(2.0, 1.0), sin=(-1.0, 0.5), scale=1.0)))
+    s.add_force(PointForce("line", "c", "b", point_i=(0.1, 0.0), law=series))
     asm = s.assemble()
     q = asm.q0 + 0.05 * RNG.standard_normal(asm.n)
     v = RNG.standard_normal(asm.n)
