@@ -74,6 +74,40 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_study(args) -> int:
+    from engines.studies import run_thesis_study, write_outputs
+
+    if args.name != "thesis":
+        raise SpecError("NAME", f"unknown study {args.name!r}; known: thesis")
+    out = run_thesis_study(quick=args.quick, workers=args.workers,
+                           log=lambda message: print(message, file=sys.stderr, flush=True))
+    sys.stdout.write(out["summary_text"])
+    if args.out:
+        for path in write_outputs(out, Path(args.out)):
+            print(f"cranksim: wrote {path}", file=sys.stderr)
+    failed = [r for r in out["table14_cases"] if r["status"] != "succeeded"]
+    matched = all(c["match"] for c in out["mass_force_checks"])
+    if failed or not matched:
+        print(f"cranksim: study thesis: {len(failed)} case(s) failed; mass-force values"
+              f" {'match' if matched else 'DO NOT match'} the thesis", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def cmd_report(args) -> int:
+    from backend.report import render_report
+
+    spec = load_description(args.file)
+    options = dict(parse_option(o) for o in args.option)
+    result = run_model("compare", spec, options).to_dict()
+    Path(args.out).write_text(render_report(result, settings=options or None), encoding="utf-8")
+    print(f"cranksim: wrote {args.out}", file=sys.stderr)
+    if result["status"] != "succeeded":
+        print(f"cranksim: compare {result['status']}: {result['message']}", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
 def cmd_serve(args) -> int:
     import uvicorn
 
@@ -102,6 +136,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write the result to this file instead of stdout")
     p.add_argument("--format", choices=("json", "csv"), default="json", help="result format (default json)")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("study", help="run a named set of case studies (thesis: chapter 5, Table 14)",
+                       description="Run the thesis' case studies and print their summary.")
+    p.add_argument("name", help="study name: thesis")
+    p.add_argument("--out", help="also write study.json, summary.txt and table14.csv into this directory")
+    p.add_argument("--quick", action="store_true", help="short, coarse runs (a smoke test of the whole study)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes (default: CRANKSIM_SWEEP_WORKERS or cores; Dask if CRANKSIM_DASK_SCHEDULER)")
+    p.set_defaults(func=cmd_study)
+
+    p = sub.add_parser("report", help="compare the models on a description and write an HTML report",
+                       description="Run the compare model and write a self-contained HTML report.")
+    p.add_argument("file", help="cranktrain description JSON")
+    p.add_argument("--out", required=True, help="HTML file to write")
+    p.add_argument("-o", dest="option", action="append", default=[], metavar="KEY=VALUE",
+                   help="option of the compare model, e.g. steps_per_rev=400 (repeatable)")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("serve", help="start the web app and REST API", description="Serve the app with uvicorn.")
     p.add_argument("--host", default="127.0.0.1")

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import copy
+import functools
 import math
 import multiprocessing
 import os
@@ -322,6 +323,17 @@ def run_point(task: dict) -> dict:
             "metrics": metrics if status == "succeeded" else {}, "wall_s": time.perf_counter() - started}
 
 
+def guarded(point_function: Callable[[dict], dict], task: dict) -> dict:
+    """``point_function(task)`` with any exception turned into a failed outcome (an exception that does not
+    pickle, such as SpecError, would otherwise break the process pool on its way back)."""
+    started = time.perf_counter()
+    try:
+        return point_function(task)
+    except Exception as err:  # noqa: BLE001 - one point's failure, reported with the point
+        return {"status": "failed", "message": f"{type(err).__name__}: {err}", "metrics": {},
+                "wall_s": time.perf_counter() - started}
+
+
 # ---------------------------------------------------------------------------------------------- executors
 
 
@@ -561,10 +573,12 @@ def run_sweep(
     cancelled = False
     crashes = 0
 
+    call = functools.partial(guarded, point_function)
+
     def submit(point, isolated=False):
         point.attempts += 1
         point.isolated = isolated
-        in_flight[executor.submit(point_function, point.task)] = point
+        in_flight[executor.submit(call, point.task)] = point
 
     try:
         cancelled = report(finished / max(total, 1), f"{finished}/{total} points") is False

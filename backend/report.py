@@ -1,0 +1,332 @@
+"""The HTML report of a result: one self-contained file (Plotly.js inline, no network), thesis-appendix layout.
+
+``render_report(result_dict) -> str`` takes the JSON form of any model's result (``ModelResult.to_dict()``,
+what ``GET /api/jobs/{id}/result`` returns) and is a pure function: no I/O but reading the installed plotly
+package's ``plotly.min.js`` (cached). Layout:
+
+- a compare result (the four models): for each quantity of the Table-14 metric a section as in the thesis'
+  appendix ("Numerical Result"): the values of biggest difference (MBS, reference, difference), the MBS
+  amplitude and the relative difference, and a figure of the curves of every model over the shaft angle;
+- a sweep result: the rows table and a figure of every metric against the first parameter;
+- any other result: its scalars and a figure of its series;
+- always: status, warnings, the description (JSON and the key data), the solver settings the result
+  records, the software version and the time of the report.
+"""
+
+from __future__ import annotations
+
+import datetime
+import functools
+import html
+import json
+import math
+from pathlib import Path
+
+PLOTLY_FILE = "package_data/plotly.min.js"  # Plotly.js inside the installed Python plotly package.
+SIGNIFICANT = 0.02  # Relative differences below this are "not significant", as in the thesis' appendix.
+MAX_TABLE_ROWS = 2000  # Sweep rows shown in the table (all are in the CSV).
+QUANTITY_TITLES = {
+    "omega_rad_s": ("Angular velocity of crank 1", "rad/s"),
+    "free_force_vertical_n": ("Vertical free force", "N"),
+    "free_force_horizontal_n": ("Horizontal free force", "N"),
+    "torque_nm": ("Torque", "Nm"),
+    "section_moment_nm": ("Torsional deformation moment", "Nm"),
+}
+MODEL_COLOURS = {"mbs": "#1f77b4", "kinetostatic": "#d62728", "analytic": "#2ca02c", "frequency": "#9467bd"}
+SOLVER_KEYS = ("steps", "newton_iterations", "factorizations", "solve_wall_s", "initial_speed_rad_s", "time_step_s",
+               "harmonics", "inertia_model", "static_moments", "critical_speed_rpm", "cycle_time_s")
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;margin:2em auto;max-width:1100px;color:#222}
+h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #ccc}
+h3{font-size:1.05em;margin:1.4em 0 .4em}table{border-collapse:collapse;margin:.5em 0 1em;font-size:.9em}
+th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}th{background:#f0f0f0}
+td.l,th.l{text-align:left}.meta{color:#555;font-size:.9em}.warn{color:#a40}.fail{color:#b00;font-weight:bold}
+pre{background:#f7f7f7;padding:.8em;font-size:.8em;max-height:24em;overflow:auto}.caption{font-size:.85em;color:#444}
+.figure{width:100%;height:380px}
+"""
+
+
+@functools.lru_cache(maxsize=1)
+def plotly_js() -> str:
+    """The installed Plotly.js bundle (inlined into every report)."""
+    import plotly
+
+    return (Path(plotly.__file__).parent / PLOTLY_FILE).read_text(encoding="utf-8")
+
+
+def software_version() -> str:
+    try:
+        from backend import __version__
+    except ImportError:  # pragma: no cover - the package is always importable in the repo
+        return "unknown"
+    return __version__
+
+
+def _e(value) -> str:
+    return html.escape(str(value), quote=True)
+
+
+def _num(value, digits: int = 2) -> str:
+    if value is None or isinstance(value, bool):
+        return "-" if value is None else str(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return "-"
+        if value != 0 and (abs(value) >= 1e6 or abs(value) < 1e-3):
+            return f"{value:.4g}"
+        return f"{value:.{digits}f}"
+    return _e(value)
+
+
+def _pct(value) -> str:
+    return "-" if value is None else f"{100 * value:.2f}%"
+
+
+def _table(header: list[str], rows: list[list], left: int = 1) -> str:
+    head = "".join(f'<th class="l">{_e(h)}</th>' if i < left else f"<th>{_e(h)}</th>" for i, h in enumerate(header))
+    body = "".join("<tr>" + "".join(f'<td class="l">{c}</td>' if i < left else f"<td>{c}</td>"
+                                    for i, c in enumerate(row)) + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+class _Figures:
+    """Collects Plotly figures; each becomes a div and one ``Plotly.newPlot`` call."""
+
+    def __init__(self):
+        self.calls: list[str] = []
+
+    def add(self, traces: list[dict], layout: dict) -> str:
+        div = f"fig{len(self.calls) + 1}"
+        layout = {"margin": {"l": 60, "r": 20, "t": 30, "b": 50}, "legend": {"orientation": "h"}, **layout}
+        payload = json.dumps([traces, layout, {"responsive": True, "displaylogo": False}], allow_nan=False,
+                             default=_json_default).replace("</", "<\\/")
+        self.calls.append(f"Plotly.newPlot({json.dumps(div)}, ...{payload});")
+        return f'<div id="{div}" class="figure"></div>'
+
+    def script(self) -> str:
+        return "\n".join(self.calls)
+
+
+def _json_default(value):
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def _clean(values) -> list:
+    return [v if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) else None
+            for v in values]
+
+
+def _curve(models: dict, model: str, quantity: str):
+    """The curve of ``quantity`` (``section_moment_nm[k]`` picks section k) of one model, or None."""
+    curves = models.get(model, {})
+    if quantity.startswith("section_moment_nm["):
+        k = int(quantity[len("section_moment_nm["):-1])
+        sections = curves.get("section_moment_nm")
+        return sections[k - 1] if sections and len(sections) >= k else None
+    return curves.get(quantity)
+
+
+def _title(quantity: str) -> tuple[str, str]:
+    if quantity.startswith("section_moment_nm["):
+        title, unit = QUANTITY_TITLES["section_moment_nm"]
+        return f"{title}, crankshaft section {quantity[len('section_moment_nm['):-1]}", unit
+    return QUANTITY_TITLES.get(quantity, (quantity, ""))
+
+
+def _compare_sections(result: dict, figures: _Figures) -> str:
+    scalars, series = result.get("scalars", {}), result.get("series", {})
+    grid = series.get("shaft_deg", [])
+    models = series.get("models", {})
+    differences = scalars.get("differences", [])
+    parts = ["<h2>Summary: largest differences between MBS and the reference models</h2>",
+             '<p class="caption">As in the thesis (Table 14): the largest difference between the MBS curve and the'
+             " reference curve over the cycle, relative to the MBS amplitude (half peak-to-peak). References: the"
+             " kinetostatic model; for the section moments the equivalent torsional model in the frequency domain."
+             f" Below {100 * SIGNIFICANT:g} % the difference is marked not significant.</p>"]
+    rows = []
+    for d in differences:
+        title, unit = _title(d["quantity"])
+        rel = d.get("relative_difference")
+        verdict = "not significant" if rel is None or rel < SIGNIFICANT else ""
+        rows.append([_e(title), _e(d["reference"]), _num(d["mbs_value"]), _num(d["reference_value"]),
+                     _num(abs(d["mbs_value"] - d["reference_value"])), _num(d["mbs_amplitude"]), _pct(rel),
+                     _num(d["angle_deg"], 1), _e(verdict)])
+    parts.append(_table(["quantity", "reference", "MBS", "reference value", "difference", "MBS amplitude",
+                         "rel. difference", "at shaft angle [deg]", ""], rows, left=2))
+    for n, d in enumerate(differences, start=1):
+        title, unit = _title(d["quantity"])
+        rel = d.get("relative_difference")
+        parts.append(f"<h3>Numerical Result {n}: {_e(title)}</h3>")
+        if rel is None:  # the MBS curve is flat (round-off): nothing to compare, nothing to plot
+            parts.append(f'<p class="caption">MBS amplitude {_num(d["mbs_amplitude"])} {_e(unit)}: negligible,'
+                         " no relative difference.</p>")
+            continue
+        traces = []
+        for model in ("mbs", "kinetostatic", "analytic", "frequency"):
+            curve = _curve(models, model, d["quantity"])
+            if curve is not None and len(curve) == len(grid):
+                traces.append({"type": "scatter", "mode": "lines", "name": model, "x": _clean(grid), "y": _clean(curve),
+                               "line": {"color": MODEL_COLOURS[model], "width": 1.5}})
+        traces.append({"type": "scatter", "mode": "markers", "name": "biggest difference", "x": [d["angle_deg"]] * 2,
+                       "y": [d["mbs_value"], d["reference_value"]], "marker": {"size": 9, "color": "#000",
+                                                                               "symbol": "x"}})
+        parts.append(figures.add(traces, {"xaxis": {"title": {"text": "shaft angle [deg]"}},
+                                          "yaxis": {"title": {"text": f"{title} [{unit}]"}}}))
+        head = ["values of biggest difference: MBS", d["reference"], "difference", "amplitude MBS", "rel. difference"]
+        if rel is None or rel < SIGNIFICANT:
+            cells = ["-", "-", "-", _num(d["mbs_amplitude"]), "not significant" if rel is not None else "-"]
+        else:
+            cells = [_num(d["mbs_value"]), _num(d["reference_value"]),
+                     _num(abs(d["mbs_value"] - d["reference_value"])), _num(d["mbs_amplitude"]), _pct(rel)]
+        parts.append(_table(head, [cells], left=0))
+        parts.append(f'<p class="caption">{_e(title)} of "{_e(result["spec"].get("name") or "the cranktrain")}" at'
+                     f" {_num(result['spec'].get('speed_rpm'), 0)} rpm; the difference is largest at shaft angle"
+                     f" {_num(d['angle_deg'], 1)} deg.</p>")
+    return "\n".join(parts)
+
+
+def _sweep_sections(result: dict, figures: _Figures) -> str:
+    scalars = result.get("scalars", {})
+    rows = scalars.get("rows", [])
+    columns = scalars.get("columns") or (list(rows[0]) if rows else [])
+    parameters = scalars.get("parameters", [])
+    numeric = [c for c in columns if c not in ("point", "status", "message", "wall_s", *parameters)
+               and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in rows)]
+    parts = [f"<h2>Sweep: {len(rows)} points of model {_e(scalars.get('model', '?'))}</h2>",
+             f'<p class="meta">succeeded {scalars.get("succeeded", "?")}, failed {scalars.get("failed", "?")},'
+             f' cancelled {scalars.get("cancelled", "?")}; executor {_e(scalars.get("executor", "?"))}'
+             f' ({_e(scalars.get("workers", "?"))} workers), {_num(scalars.get("wall_s"), 1)} s</p>']
+    if parameters and rows:
+        first = parameters[0]
+        others = parameters[1:]
+        for metric in numeric[:12]:
+            groups: dict = {}
+            for r in rows:
+                key = ", ".join(f"{p} = {_plain_text(r.get(p))}" for p in others) or metric
+                groups.setdefault(key, ([], []))
+                groups[key][0].append(r.get(first))
+                groups[key][1].append(r.get(metric))
+            traces = [{"type": "scatter", "mode": "lines+markers", "name": name, "x": _clean(x), "y": _clean(y)}
+                      for name, (x, y) in groups.items()]
+            if all(isinstance(v, int | float) for t in traces for v in t["x"] if v is not None):
+                parts.append(f"<h3>{_e(metric)} against {_e(first)}</h3>")
+                parts.append(figures.add(traces, {"xaxis": {"title": {"text": first}},
+                                                  "yaxis": {"title": {"text": metric}}}))
+    shown = [c for c in columns if c != "wall_s"]
+    table_rows = [[_plain_html(r.get(c)) for c in shown] for r in rows[:MAX_TABLE_ROWS]]
+    parts.append("<h3>Points</h3>" + _table(shown, table_rows, left=0))
+    if len(rows) > MAX_TABLE_ROWS:
+        parts.append(f'<p class="meta">{len(rows) - MAX_TABLE_ROWS} more rows in the CSV export.</p>')
+    return "\n".join(parts)
+
+
+def _plain_text(value) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list | dict):
+        return f"{type(value).__name__}[{len(value)}]"
+    return str(value)
+
+
+def _plain_html(value) -> str:
+    if isinstance(value, float | int) and not isinstance(value, bool):
+        return _num(value, 4) if isinstance(value, float) and abs(value) < 1 else _num(value)
+    return _e(_plain_text(value)) if value is not None else "-"
+
+
+def _generic_sections(result: dict, figures: _Figures) -> str:
+    scalars, series = result.get("scalars", {}), result.get("series", {})
+    flat = [(k, v) for k, v in scalars.items() if isinstance(v, int | float) and not isinstance(v, bool)]
+    parts = ["<h2>Scalars</h2>", _table(["name", "value"], [[_e(k), _num(v, 4)] for k, v in flat])]
+    grid_name = next((g for g in ("shaft_deg", "speed_rpm") if g in series), None)
+    if grid_name:
+        grid = series[grid_name]
+        for name, value in series.items():
+            if name == grid_name or not isinstance(value, list) or not value:
+                continue
+            curves = value if isinstance(value[0], list) else [value]
+            traces = [{"type": "scatter", "mode": "lines", "name": f"{name}[{k}]" if len(curves) > 1 else name,
+                       "x": _clean(grid), "y": _clean(c)} for k, c in enumerate(curves, start=1)
+                      if isinstance(c, list) and len(c) == len(grid)]
+            if traces:
+                parts.append(f"<h3>{_e(name)}</h3>" + figures.add(traces, {"xaxis": {"title": {"text": grid_name}},
+                                                                         "yaxis": {"title": {"text": name}}}))
+    return "\n".join(parts)
+
+
+def _description_section(spec: dict) -> str:
+    geometry, masses = spec.get("geometry", {}), spec.get("masses", {})
+    shaft, flywheel, load, gas = (spec.get(k, {}) for k in ("crankshaft", "flywheel", "load", "gas"))
+    rows = [
+        ["name", _e(spec.get("name", ""))], ["cycle", _e(spec.get("cycle", ""))],
+        ["speed [rpm]", _num(spec.get("speed_rpm"), 1)], ["cylinders", str(len(spec.get("cylinders", [])))],
+        ["firing [deg]", _e(", ".join(f"{c.get('firing_deg', 0):g}" for c in spec.get("cylinders", [])))],
+        ["crank radius / rod length / bore [m]",
+         _e(f"{geometry.get('crank_radius_m')} / {geometry.get('rod_length_m')} / {geometry.get('bore_m')}")],
+        ["piston / rod mass [kg]", _e(f"{masses.get('piston_kg')} / {masses.get('rod_kg', 0)}")],
+        ["crank inertia [kg m^2]", _e(masses.get("crank_inertia_kgm2"))],
+        ["flywheel inertia [kg m^2]", _e(flywheel.get("inertia_kgm2"))],
+        ["shaft stiffness [Nm/rad]", _e(shaft.get("stiffness_nm_per_rad"))],
+        ["relative damping [Nm s/rad]", _e(shaft.get("relative_damping_nms_per_rad"))],
+        ["load", _e(", ".join(f"{k} {v}" for k, v in load.items()))],
+        ["gas", _e(f"{gas.get('kind')} ({gas.get('harmonics')} harmonics)")],
+    ]
+    return ("<h2>Description</h2>" + _table(["field", "value"], rows, left=2)
+            + f"<details><summary>description JSON</summary><pre>{_e(json.dumps(spec, indent=1))}</pre></details>")
+
+
+def _solver_section(result: dict) -> str:
+    scalars = result.get("scalars", {})
+    rows = []
+    sources = {"": scalars, **{k: v for k, v in scalars.items() if isinstance(v, dict)}}
+    for source, values in sources.items():
+        for key in SOLVER_KEYS:
+            if key in values and not isinstance(values[key], dict | list):
+                rows.append([_e(source or result.get("model", "")), _e(key), _num(values[key], 4)])
+    if not rows:
+        return ""
+    return "<h2>Solver settings and statistics</h2>" + _table(["model", "name", "value"], rows, left=2)
+
+
+def render_report(result: dict, *, title: str | None = None, settings: dict | None = None) -> str:
+    """A self-contained HTML report of one result (its JSON form); ``settings``: options to list (optional)."""
+    spec = result.get("spec", {})
+    model = result.get("model", "?")
+    figures = _Figures()
+    if result.get("status") != "succeeded":
+        body = f'<p class="fail">The {_e(model)} run {_e(result.get("status"))}: {_e(result.get("message"))}</p>'
+        if model == "sweep" and result.get("scalars", {}).get("rows"):
+            body += _sweep_sections(result, figures)
+    elif model == "compare":
+        body = _compare_sections(result, figures)
+    elif model == "sweep":
+        body = _sweep_sections(result, figures)
+    else:
+        body = _generic_sections(result, figures)
+    warnings = "".join(f'<li class="warn">{_e(w)}</li>' for w in result.get("warnings", []))
+    options = ""
+    if settings:
+        options = "<h2>Options</h2>" + _table(["option", "value"],
+                                              [[_e(k), _e(json.dumps(v))] for k, v in settings.items()], left=2)
+    heading = title or f"cranksim report: {model} of {spec.get('name') or 'a cranktrain'}"
+    created = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    message = ": " + _e(result["message"]) if result.get("message") else ""
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{_e(heading)}</title>
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<style>{CSS}</style>
+<script>{plotly_js()}</script>
+</head><body>
+<h1>{_e(heading)}</h1>
+<p class="meta">model {_e(model)}, status {_e(result.get("status"))}{message};
+cranksim {_e(software_version())}; report created {created}</p>
+{"<ul>" + warnings + "</ul>" if warnings else ""}
+{body}
+{_solver_section(result)}
+{options}
+{_description_section(spec)}
+<script>{figures.script()}</script>
+</body></html>
+"""
