@@ -61,35 +61,35 @@ def firing_order_cylinders(
     )
 
 
-def thesis_1cyl_nogas() -> Cranktrain:
-    """Thesis 5.1, Table 4: one cylinder, no gas, flywheel 1 kg m^2, no load."""
+ONE_CYLINDER = (Cylinder(tdc_deg=0.0, firing_deg=360.0),)
+TWO_CYLINDERS = (Cylinder(tdc_deg=0.0, firing_deg=360.0),
+                 Cylinder(tdc_deg=180.0, firing_deg=540.0, axial_position_m=0.09))
+
+
+def _thesis_case(name: str, cylinders: tuple[Cylinder, ...], load: Load, gas_kind: str,
+                 flywheel_kgm2: float = 1.0) -> Cranktrain:
+    """A thesis case: the shared data of Tables 4-13 with the case's cylinders, load, gas and flywheel."""
     return Cranktrain(
-        name="one-cylinder without gas, thesis 5.1",
+        name=name,
         speed_rpm=THESIS_SPEED_RPM,
-        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),),
+        cylinders=cylinders,
         geometry=THESIS_GEOMETRY,
         masses=THESIS_MASSES,
         crankshaft=THESIS_CRANKSHAFT,
-        flywheel=Flywheel(inertia_kgm2=1.0),
-        load=Load(kind="none"),
-        gas=Gas(kind="none"),
+        flywheel=Flywheel(inertia_kgm2=flywheel_kgm2),
+        load=load,
+        gas=Gas(kind=gas_kind),
     )
+
+
+def thesis_1cyl_nogas() -> Cranktrain:
+    """Thesis 5.1, Table 4: one cylinder, no gas, flywheel 1 kg m^2, no load."""
+    return _thesis_case("one-cylinder without gas, thesis 5.1", ONE_CYLINDER, Load(kind="none"), "none")
 
 
 def thesis_2cyl_nogas() -> Cranktrain:
     """Thesis 5.2, Table 6: two cranks at 0 and 180 deg, no gas, flywheel 1 kg m^2, no load."""
-    return Cranktrain(
-        name="two-cylinder without gas, thesis 5.2",
-        speed_rpm=THESIS_SPEED_RPM,
-        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),
-                   Cylinder(tdc_deg=180.0, firing_deg=540.0, axial_position_m=0.09)),
-        geometry=THESIS_GEOMETRY,
-        masses=THESIS_MASSES,
-        crankshaft=THESIS_CRANKSHAFT,
-        flywheel=Flywheel(inertia_kgm2=1.0),
-        load=Load(kind="none"),
-        gas=Gas(kind="none"),
-    )
+    return _thesis_case("two-cylinder without gas, thesis 5.2", TWO_CYLINDERS, Load(kind="none"), "none")
 
 
 def thesis_1cyl_gas() -> Cranktrain:
@@ -99,48 +99,20 @@ def thesis_1cyl_gas() -> Cranktrain:
     the shipped curve (mean gas moment 45.50 Nm at 4000 rpm) at the nominal speed.
     """
     omega = THESIS_SPEED_RPM * math.pi / 30.0
-    return Cranktrain(
-        name="one-cylinder with gas, thesis 5.3",
-        speed_rpm=THESIS_SPEED_RPM,
-        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),),
-        geometry=THESIS_GEOMETRY,
-        masses=THESIS_MASSES,
-        crankshaft=THESIS_CRANKSHAFT,
-        flywheel=Flywheel(inertia_kgm2=1.0),
-        load=Load(kind="damping", coefficient_nms_per_rad=round(THESIS_MEAN_GAS_MOMENT_NM / omega, 6)),
-        gas=Gas(kind="default"),
-    )
+    load = Load(kind="damping", coefficient_nms_per_rad=round(THESIS_MEAN_GAS_MOMENT_NM / omega, 6))
+    return _thesis_case("one-cylinder with gas, thesis 5.3", ONE_CYLINDER, load, "default")
 
 
 def thesis_2cyl_gas() -> Cranktrain:
     """Thesis 5.4, Table 10: two cylinders, firing 1-2 at 180/540 deg, load = mean gas moment."""
-    return Cranktrain(
-        name="two-cylinder with gas, thesis 5.4",
-        speed_rpm=THESIS_SPEED_RPM,
-        cylinders=(Cylinder(tdc_deg=0.0, firing_deg=360.0),
-                   Cylinder(tdc_deg=180.0, firing_deg=540.0, axial_position_m=0.09)),
-        geometry=THESIS_GEOMETRY,
-        masses=THESIS_MASSES,
-        crankshaft=THESIS_CRANKSHAFT,
-        flywheel=Flywheel(inertia_kgm2=1.0),
-        load=Load(kind="mean_gas"),
-        gas=Gas(kind="default"),
-    )
+    return _thesis_case("two-cylinder with gas, thesis 5.4", TWO_CYLINDERS, Load(kind="mean_gas"), "default")
 
 
 def thesis_4cyl_gas() -> Cranktrain:
     """Thesis 5.5, Table 13: inline four, firing order 1-3-4-2 at 180 deg, flywheel 0.5 kg m^2."""
-    return Cranktrain(
-        name="four-cylinder with gas, thesis 5.5",
-        speed_rpm=THESIS_SPEED_RPM,
-        cylinders=firing_order_cylinders([1, 3, 4, 2], 180.0, axial_pitch_m=0.09),
-        geometry=THESIS_GEOMETRY,
-        masses=THESIS_MASSES,
-        crankshaft=THESIS_CRANKSHAFT,
-        flywheel=Flywheel(inertia_kgm2=0.5),
-        load=Load(kind="mean_gas"),
-        gas=Gas(kind="default"),
-    )
+    cylinders = firing_order_cylinders([1, 3, 4, 2], 180.0, axial_pitch_m=0.09)
+    return _thesis_case("four-cylinder with gas, thesis 5.5", cylinders, Load(kind="mean_gas"), "default",
+                        flywheel_kgm2=0.5)
 
 
 PRESETS: dict[str, Callable[[], Cranktrain]] = {
