@@ -46,6 +46,7 @@ from engines.mbs import (
     RevoluteJoint,
     RigidBody,
     RotationalSpringDamper,
+    recover,
     simulate,
 )
 from engines.results import ModelResult, failed
@@ -54,6 +55,7 @@ from engines.signals import free_force_scalars, torque_scalars
 BLOCK_MASS_KG = 100.0  # Mass of the engine block body; it is fixed, so the value only scales nothing.
 BLOCK_INERTIA_KGM2 = 10.0  # Inertia of the block body (fixed, without effect on results).
 TINY_INERTIA_KGM2 = 1e-9  # Inertia given to a piston so that its angle equation stays regular.
+SPLINE_MARGIN_ROWS = 8  # Rows kept before the reported cycles for the resampling spline.
 
 
 @dataclass(frozen=True)
@@ -339,27 +341,31 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     step = revolution_s / options.steps_per_rev
     t_end = options.total_cycles * cycle_rev * revolution_s + 4 * step  # a little past the last cycle
     started = time.perf_counter()
-    # recover_multipliers: the index-3 multipliers carry an O(h) error of 0.4 % of the free-force amplitude
-    # at 400 steps/rev; the index-1 values at the stored positions agree with them to round-off.
     sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
-                   progress=_progress_adapter(progress, "mbs"), recover_multipliers=True)
+                   progress=_progress_adapter(progress, "mbs"))
     wall = time.perf_counter() - started
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations,
              "factorizations": sim.stats.factorizations, "solve_wall_s": wall, "initial_speed_rad_s": omega0}
     if not sim.success:
         return ModelResult(model="mbs", spec=spec, status="failed" if sim.status == "failed" else "cancelled",
                            message=f"multibody integration {sim.status}: {sim.message}", scalars=stats)
-    h = _histories(model, sim)
     cycle = math.radians(spec.cycle_deg)
-    reached = h.shaft_rad[-1] / cycle
+    shaft_rad = sim.coordinate("crank1") - model.pin_offsets_rad[0]
+    reached = shaft_rad[-1] / cycle
     if reached < options.total_cycles:
         return failed("mbs", spec, f"the shaft turned only {reached:.3f} of {options.total_cycles} cycles in the"
                                    f" simulated time (mean speed far below nominal: stalled?)", scalars=stats)
-    points = options.steps_per_rev * int(round(cycle_rev))
     start = options.settle_cycles * cycle
-    grid = start + np.arange(points) * cycle / points
+    bounds = CubicSpline(shaft_rad, sim.t)(np.arange(options.total_cycles + 1) * cycle)
+    # The reported cycles (and a margin for the spline) get the consistent index-1 velocities and
+    # multipliers: the index-3 ones carry an O(h) error of 0.4 % of the free-force amplitude at 400 steps/rev.
+    first = max(0, int(np.searchsorted(shaft_rad, start)) - SPLINE_MARGIN_ROWS)
+    recovered = recover(sim.select(slice(first, None)))
+    stats["solve_wall_s"] = time.perf_counter() - started
+    h = _histories(model, recovered)
+    per_cycle = options.steps_per_rev * int(round(cycle_rev))
+    grid = start + np.arange(per_cycle * options.cycles) * cycle / per_cycle  # every reported cycle
     series = _resample(h, grid)
-    bounds = CubicSpline(h.shaft_rad, h.signals["time_s"])(np.arange(options.total_cycles + 1) * cycle)
     cycle_speeds_rpm = cycle / np.diff(bounds) * 30.0 / math.pi
     kept = bounds[-1] - bounds[options.settle_cycles]
     mean_omega = options.cycles * cycle / kept
@@ -391,7 +397,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         "section_moment_mean_nm": [float(np.mean(m)) for m in sections],
         "section_moment_amplitude_nm": [float(0.5 * np.ptp(m)) for m in sections],
         **torque_scalars(series["torque_nm"]),
-        **free_force_scalars(series, spec.cycle_deg),
+        **free_force_scalars(series, spec.cycle_deg * options.cycles),
     }
     if options.constant_speed:
         del scalars["load_moment_nm"]

@@ -29,7 +29,7 @@ from .bodies import RigidBody
 from .constants import GROUND
 from .forces import Fourier, Moment, PointForce, Ramp, RotationalSpringDamper, TranslationalSpringDamper
 from .generalized_alpha import chung_hulbert
-from .integrator import simulate
+from .integrator import recover, simulate
 from .joints import AngularVelocityDriver, DistanceConstraint, FixedJoint, PrismaticJoint, RevoluteJoint
 from .results import JointReaction, SimulationResult, SolverStatistics
 from .system import Assembly, MultibodySystem
@@ -54,6 +54,7 @@ __all__ = [
     "SolverStatistics",
     "TranslationalSpringDamper",
     "chung_hulbert",
+    "recover",
     "simulate",
     "simulate_batch",
 ]

@@ -144,6 +144,14 @@ class SimulationResult:
             self._reactions = joint_reactions(self.assembly, self.q, self.lam)
         return self._reactions
 
+    def select(self, rows) -> SimulationResult:
+        """A result holding only ``rows`` (a slice or an index array) of this one, e.g. to recover the
+        consistent multipliers (``integrator.recover``) of the part of a run that is reported."""
+        return SimulationResult(
+            t=self.t[rows], q=self.q[rows], v=self.v[rows], a=self.a[rows], lam=self.lam[rows], status=self.status,
+            message=self.message, stats=self.stats, path=self.path, path_note=self.path_note, assembly=self.assembly,
+        )
+
     def reaction(self, joint: str) -> JointReaction:
         """Reaction of the named joint on its body i."""
         if joint not in self.assembly.joint_names:

@@ -131,3 +131,124 @@ def test_short_run_up_follows_the_ramp_and_can_be_cancelled():
     calls = []
     cancelled = run_mbs_runup(spec, options, progress=lambda f, m: calls.append(f) or len(calls) < 2)
     assert cancelled.status == "cancelled"
+
+
+def test_gas_force_and_drive_are_built_in_laws_so_the_run_is_compiled():
+    from engines.cranktrain_mbs import build_model, gas_force_law, pin_offsets_rad
+    from engines.gas import gas_force_n
+
+    spec = preset("thesis-4cyl-gas")
+    mbs = run_mbs(spec, MbsOptions(settle_cycles=0, steps_per_rev=50))
+    assert mbs.ok and "compiled" in mbs.message
+    # The Fourier law of each cylinder is the gas force of engines.gas at the shaft angle.
+    shaft_deg = np.linspace(0.0, 1440.0, 97)
+    offsets = pin_offsets_rad(spec)
+    for k in range(spec.n_cylinders):
+        law = gas_force_law(spec, k, float(offsets[k]))
+        assert_allclose(law.value(np.radians(shaft_deg) + offsets[k]), gas_force_n(spec, shaft_deg)[k],
+                        rtol=1e-12, atol=1e-9 * np.abs(gas_force_n(spec, shaft_deg)).max())
+    model = build_model(spec, 400.0, MbsOptions())
+    assert not model.system.assemble().has_user_functions
+
+
+def test_cranktrain_jacobian_against_finite_differences():
+    """df/dq of the assembled cranktrain (gas Fourier laws read the crank angles, sections couple them)
+    against central differences: FD step 1e-7 rad, gas force ~1e4 N with derivatives ~1e5 N/rad,
+    truncation ~1e-14 * 1e7 relative: agreement to 1e-6 of the largest entry."""
+    from engines.cranktrain_mbs import build_model
+
+    spec = preset("thesis-2cyl-gas")
+    asm = build_model(spec, 400.0, MbsOptions()).system.assemble()
+    rng = np.random.default_rng(3)
+    q = asm.q0 + 0.3 * rng.standard_normal(asm.n)
+    v = asm.v0 + rng.standard_normal(asm.n)
+    _, dfdq, dfdv = asm.forces(q, v, 0.01)
+    step = 1e-7
+    fd = np.zeros_like(dfdq)
+    for a in range(asm.n):
+        d = np.zeros(asm.n)
+        d[a] = step
+        fd[:, a] = (asm.forces(q + d, v, 0.01)[0] - asm.forces(q - d, v, 0.01)[0]) / (2 * step)
+    assert np.abs(dfdq).max() > 1e4  # the gas-force columns are there
+    assert_allclose(dfdq, fd, atol=1e-6 * np.abs(dfdq).max())
+
+
+def test_compiled_path_equals_numpy_path_on_the_cranktrain():
+    """Same scheme, same Newton iterations: series agree to round-off (measured ~1e-12 of the amplitude)."""
+    spec = preset("thesis-2cyl-gas")
+    results = [run_mbs(spec, MbsOptions(settle_cycles=0, steps_per_rev=100, path=path))
+               for path in ("numpy", "compiled")]
+    assert all(r.ok for r in results)
+    assert results[0].scalars["newton_iterations"] == results[1].scalars["newton_iterations"]
+    for quantity in (*QUANTITIES, "omega_rad_s"):
+        assert relative_to_amplitude(results[1].series[quantity], results[0].series[quantity]) < 1e-9, quantity
+    assert relative_to_amplitude(results[1].series["section_moment_nm"][0],
+                                 results[0].series["section_moment_nm"][0]) < 1e-9
+    options = dict(speed_from_rpm=3000, speed_to_rpm=3200, rate_rpm_per_s=4000, steps_per_rev_at_start=200)
+    runups = [run_mbs_runup(spec, RunupOptions(**options, path=path)) for path in ("numpy", "compiled")]
+    assert all(r.ok for r in runups)
+    assert_allclose(runups[1].series["section_moment_amplitude_nm"][0],
+                    runups[0].series["section_moment_amplitude_nm"][0], rtol=1e-9)
+
+
+def test_two_cylinder_hundred_revolutions_hold_speed_and_amplitude():
+    """Issue 5 / thesis 5.4: 100 revolutions at 4000 rpm from the steady-state start, no settling. Measured:
+    mean 3999.9967 rpm (drift -1.6e-4 rpm per cycle), speed swing 1.725863..1.725927 rad/s per cycle."""
+    spec = preset("thesis-2cyl-gas")
+    mbs = run_mbs(spec, MbsOptions(settle_cycles=0, cycles=50))
+    assert mbs.ok, mbs.message
+    assert abs(mbs.scalars["mean_speed_rpm"] - 4000.0) < 0.05
+    assert np.max(np.abs(np.asarray(mbs.scalars["cycle_mean_speeds_rpm"]) - 4000.0)) < 0.05
+    omega = np.asarray(mbs.series["omega_rad_s"]).reshape(50, -1)
+    assert len(mbs.series["shaft_deg"]) == 50 * 800
+    swing = omega.max(axis=1) - omega.min(axis=1)
+    assert np.ptp(swing) < 0.01
+    assert 1.5 < swing.mean() < 2.0
+
+
+def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
+    """Run-up 1000-7000 rpm of thesis-2cyl-gas with the RunupOptions defaults (2000 rpm/s, constant step
+    of 1/800 of the first revolution). The frequency-domain sweep puts the strongest resonances of the
+    section moment where orders 13, 12 and 11 meet the 1252 Hz mode (peaks near 5790, 6250, 6810 rpm).
+    The run-up integrates that mode with h f = 0.094, where generalized-alpha (rho_inf 0.9) lengthens the
+    period by 2.87 % (theory, tests/engines/mbs/test_torsion.py): the MBS resonances sit at the sweep's
+    speeds / 1.0287. On top, an upward sweep peaks after the stationary resonance, and each amplitude is
+    one 720-degree window whose mean speed moves 20-40 rpm in it: the measured peaks are 0.4-0.7 % above
+    the corrected speeds, so the tolerance is -0.5 % .. +1.2 %. Without the correction they would be
+    2.2-2.4 % below the sweep's, outside it."""
+    from scipy.signal import find_peaks
+
+    from engines.models import run_model
+    from tests.engines.mbs.test_torsion import period_error_theory
+
+    spec = preset("thesis-2cyl-gas")
+    options = RunupOptions()
+    runup = run_mbs_runup(spec, options)
+    assert runup.ok, runup.message
+    assert abs(runup.scalars["final_speed_rpm"] - 7000.0) < 20.0
+    speed = np.asarray(runup.series["speed_rpm"])
+    amplitude = np.asarray(runup.series["section_moment_amplitude_nm"][0])
+    assert np.all(np.diff(speed) > 0) and speed[0] < 1400 and speed[-1] > 6900
+
+    sweep = run_model("frequency-sweep", spec, {"speed_from_rpm": 1000, "speed_to_rpm": 7000, "speed_step_rpm": 10})
+    assert sweep.ok, sweep.message
+    f_hz = sweep.scalars["natural_frequencies_hz"][0]
+    assert abs(f_hz - 1251.94) < 0.1
+    sweep_speed = np.asarray(sweep.series["speed_rpm"])
+    sweep_amplitude = np.asarray(sweep.series["section_moment_amplitude_nm"][0])
+    step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
+    elongation = period_error_theory(2 * np.pi * f_hz * step, options.rho_inf)
+    assert 0.027 < elongation < 0.030
+    mbs_peaks = speed[find_peaks(amplitude, prominence=5.0)[0]]
+    for order in (13.0, 12.0, 11.0):
+        critical = 60.0 * f_hz / order
+        window = np.abs(sweep_speed - critical) < 100.0
+        predicted = sweep_speed[window][np.argmax(sweep_amplitude[window])] / (1.0 + elongation)
+        nearest = mbs_peaks[np.argmin(np.abs(mbs_peaks - predicted))]
+        assert -0.005 < nearest / predicted - 1.0 < 0.012, (order, nearest, predicted)
+        # and the order meets the numerical natural frequency there
+        assert abs(order * nearest / 60.0 * (1.0 + elongation) / f_hz - 1.0) < 0.012
+    # the amplitudes agree in size with the stationary response (transient passage: within 10 %)
+    for peak in mbs_peaks[mbs_peaks > 5000]:
+        stationary = sweep_amplitude[np.argmin(np.abs(sweep_speed - peak * 1.0287))]
+        assert abs(amplitude[speed == peak][0] / stationary - 1.0) < 0.1

@@ -6,7 +6,7 @@ from numpy.testing import assert_allclose
 
 pytest.importorskip("numba")
 
-from engines.mbs import Moment, PointForce, TranslationalSpringDamper, simulate  # noqa: E402
+from engines.mbs import Fourier, Moment, PointForce, Ramp, TranslationalSpringDamper, simulate  # noqa: E402
 from engines.mbs.batch import simulate_batch  # noqa: E402
 
 from .mbs_models import four_bar, slider_crank, two_inertias  # noqa: E402
@@ -24,7 +24,18 @@ def _loaded_four_bar():
     return s
 
 
-@pytest.mark.parametrize("build", [lambda: slider_crank(419.0), _loaded_four_bar, two_inertias])
+def _gas_slider_crank():
+    """Slider-crank with a gas-like force of the crank angle (120 harmonics, four-stroke scale) on the
+    piston and a ramp drive on the crank: the built-in laws, with their Jacobians, on both paths."""
+    s = slider_crank(419.0)
+    k = np.arange(1, 121)
+    law = Fourier(body="crank", mean=2000.0, cos=3000.0 / k**1.5, sin=-1500.0 / k**2, scale=0.5, phase=0.3)
+    s.add_force(PointForce("gas", body_i="block", body_j="piston", direction=(0.0, -1.0), law=law))
+    s.add_force(Moment("drive", body="crank", value=-5.0, damping=0.02, law=Ramp(slope=400.0, until=0.003)))
+    return s
+
+
+@pytest.mark.parametrize("build", [lambda: slider_crank(419.0), _loaded_four_bar, two_inertias, _gas_slider_crank])
 def test_compiled_path_matches_numpy_path(build):
     """Same predictor, Newton test and refresh rules: identical iteration counts, and states equal
     to the Newton tolerance (1e-12 m on positions; velocities ~1e-12 / (beta h) ~ 1e-7 relative)."""
@@ -39,6 +50,23 @@ def test_compiled_path_matches_numpy_path(build):
     assert abs(b.stats.newton_iterations - a.stats.newton_iterations) <= 0.02 * a.stats.newton_iterations
     for name in a.assembly.joint_names:
         assert_allclose(b.reaction(name).fy, a.reaction(name).fy, atol=1e-6 * np.abs(a.lam).max())
+
+
+def test_built_in_laws_run_compiled_and_recovery_agrees_with_numpy():
+    h = REV_TIME / 400
+    a = simulate(_gas_slider_crank(), 100 * h, h, path="numpy", recover_multipliers=True)
+    b = simulate(_gas_slider_crank(), 100 * h, h, recover_multipliers=True)
+    assert b.path == "compiled" and a.status == b.status == "success"
+    assert_allclose(b.v, a.v, atol=1e-6 * np.abs(a.v).max())
+    assert_allclose(b.a, a.a, atol=1e-6 * np.abs(a.a).max())
+    assert_allclose(b.lam, a.lam, atol=1e-6 * np.abs(a.lam).max())
+    # the same recovery from the same rows: round-off only
+    from engines.mbs.compiled import compiled_consistent_rows
+    from engines.mbs.generalized_alpha import consistent_rows
+
+    for x, y in zip(compiled_consistent_rows(a.assembly, a.t, a.q, a.v), consistent_rows(a.assembly, a.t, a.q, a.v),
+                    strict=True):
+        assert_allclose(x, y, rtol=1e-10, atol=1e-10 * np.abs(y).max())
 
 
 def test_auto_path_choice_and_chunked_progress():

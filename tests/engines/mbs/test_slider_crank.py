@@ -98,3 +98,20 @@ def test_free_forces():
     # Rod: in the joint axes (along the rod) the tension is the only force, no transverse part.
     rod = res.reaction("rod")
     assert np.max(np.abs(rod.fy_joint)) < 1e-6 * amplitude
+
+
+@pytest.mark.parametrize("path", ["numpy", "compiled"])
+def test_recovered_multipliers_remove_the_index_3_reaction_error(path):
+    """``recover_multipliers=True``: the reactions from the index-1 equations at the stored positions
+    carry only the position and velocity error of the scheme (speed error ~1e-5 of W0; measured 1.0e-5
+    of the free-force amplitude), not the index-3 multiplier error (2.2e-4 of the amplitude above)."""
+    res = simulate(slider_crank(W0), 2 * REV_TIME, REV_TIME / 400, path=path, recover_multipliers=True)
+    assert res.status == "success" and res.path == path
+    phi = res.coordinate("crank")
+    w = omega_exact(phi, W0)
+    dw_dt = -(w**2) * PISTON_MASS * du(phi) * ddu(phi) / j_eff(phi)
+    free_force = PISTON_MASS * (ddu(phi) * w**2 + du(phi) * dw_dt)
+    amplitude = np.max(np.abs(free_force))
+    assert_allclose(-res.reaction("mount").fy, free_force, atol=3e-5 * amplitude)
+    assert_allclose(res.velocity("crank"), w, rtol=2e-5)  # projected: 1.3e-5 (raw: 1.2e-5)
+    assert np.max(np.abs(res.reaction("mount").fx)) < 1e-7
