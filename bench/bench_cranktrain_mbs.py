@@ -22,6 +22,10 @@ integrate the same equations from the same initial state:
   gas force on the block is left out in Exudyn (the block is fixed: it only changes the mount reaction,
   which is not compared).
 
+For scale, Exudyn also runs the model with the gas force frozen to its mean (a constant load, no Python
+call): the cost of its C++ core alone, a lower bound of any Exudyn gas-force variant (a
+``preStepUserFunction`` that updates the load once per step would lie between the two).
+
 Timed: cranksim ``simulate`` (compiled path, with and without ``recover_multipliers``, the consistent
 reactions that ``run_mbs`` uses) against Exudyn ``SolveDynamic`` after ``Assemble``; runs interleaved,
 best of REPEATS, crank-1 speed at the end compared. Also the whole ``run_mbs`` (with the analytic
@@ -91,8 +95,9 @@ def _rot(angle, x, y):
     return c * x - s * y, s * x + c * y
 
 
-def exudyn_model(model, t_end, step):
-    """The same system in Exudyn; returns ``(mbs, settings, crank1 node)``."""
+def exudyn_model(model, t_end, step, frozen_gas=False):
+    """The same system in Exudyn; returns ``(exu, mbs, settings, crank1 node)``. ``frozen_gas``: the gas
+    force a constant load (its mean, no user function): Exudyn's cost without Python calls."""
     import exudyn as exu
     from exudyn.itemInterface import (
         CoordinateConstraint,
@@ -183,8 +188,13 @@ def exudyn_model(model, t_end, step):
                 f = value + law.mean + cos_c @ np.cos(x) + sin_c @ np.sin(x)
                 return [f * ux, f * uy, 0.0]
 
-            mbs.AddLoad(LoadForceVector(markerNumber=position_marker(force.body_j, force.point_j),
-                                        loadVector=[0.0, 0.0, 0.0], loadVectorUserFunction=gas))
+            marker = position_marker(force.body_j, force.point_j)
+            if frozen_gas:
+                mean = force.value + law.mean
+                mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[mean * ux, mean * uy, 0.0]))
+            else:
+                mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0],
+                                            loadVectorUserFunction=gas))
         else:
             raise NotImplementedError(f"force {force!r}")
     mbs.Assemble()
@@ -203,8 +213,8 @@ def exudyn_model(model, t_end, step):
     return exu, mbs, st, nodes["crank1"]
 
 
-def run_exudyn(model, t_end, step):
-    exu, mbs, st, crank1 = exudyn_model(model, t_end, step)
+def run_exudyn(model, t_end, step, frozen_gas=False):
+    exu, mbs, st, crank1 = exudyn_model(model, t_end, step, frozen_gas)
     t0 = time.perf_counter()
     exu.SolveDynamic(mbs, st)
     elapsed = time.perf_counter() - t0
@@ -221,6 +231,7 @@ def steady_state(exudyn_available):
                    "cranksim+recover": partial(run_cranksim, model, t_end, step, True)}
         if exudyn_available:
             runners["exudyn"] = partial(run_exudyn, model, t_end, step)
+            runners["exudyn frozen gas"] = partial(run_exudyn, model, t_end, step, True)
         runners["cranksim"]()  # numba cache
         best = {key: (math.inf,) for key in runners}
         for _ in range(REPEATS):
@@ -239,7 +250,8 @@ def steady_state(exudyn_available):
             for key in ("cranksim", "cranksim+recover"):
                 ratios[(name, key)] = best[key][0] / best["exudyn"][0]
                 print(f"  ratio {key} / exudyn: {ratios[(name, key)]:.3f}"
-                      f"  (speeds differ by {abs(best[key][1] / best['exudyn'][1] - 1):.1e} relative)")
+                      f"  (speeds differ by {abs(best[key][1] / best['exudyn'][1] - 1):.1e} relative);"
+                      f" / exudyn frozen gas: {best[key][0] / best['exudyn frozen gas'][0]:.3f}")
         wall = min(_timed(lambda name=name: run_mbs(preset(name))) for _ in range(REPEATS))
         print(f"  run_mbs (analytic start, recovery, resampling) {wall * 1e3:8.1f} ms")
     return ratios

@@ -8,11 +8,17 @@ Built from the description with the elements of :mod:`engines.mbs`:
   rod (the distance constraint ``rod{k}`` when the rod is massless, as in the thesis, else the
   body ``rod{k}`` with revolute joints ``big_end{k}`` and ``small_end{k}``), ``piston{k}`` on the
   prismatic joint ``liner{k}`` along the cylinder axis (bank angle and pin offset respected), and
-  the gas force ``gas{k}`` between piston and block;
+  the gas force ``gas{k}`` between piston and block (the built-in ``Fourier`` law of the angle of
+  ``crank{k}``: the GasCurve's series times the piston area, so the run stays on the compiled path
+  and the Newton matrix has the force's derivative by the crank angle);
 - crankshaft sections: rotational spring-dampers ``section{k}`` between neighbouring cranks,
   absolute dampers ``damper{k}`` between crank and block; the flywheel inertia on crank 1 (or the
   body ``flywheel`` behind the section ``flywheel_shaft``); the load moment on crank 1 against
   ground, or (option ``constant_speed``) constant-angular-velocity drivers on every crank instead.
+
+The run-up's dynamometer drive is the built-in ``Ramp`` law of a ``Moment``. The reported cycles get the
+consistent index-1 velocities and multipliers (``engines.mbs.recover``), so the free forces and the torque
+carry no index-3 multiplier error.
 
 Frames: the multibody package counts angles counter-clockwise, the description measures bank and
 crank angles in the direction of rotation from the vertical. The model is built in the mirror

@@ -4,10 +4,11 @@ Same scheme, same predictor, same Newton test and the same modified-Newton refre
 the numpy path, so both give the same numbers to round-off and Newton tolerance; the element
 equations are the very functions of ``kernels.py``. Everything per step happens inside one
 compiled call (no Python, no allocation); ``simulate`` calls it in chunks of
-``integrator.PROGRESS_CHUNK`` steps to report progress and allow cancelling. Limits: fixed step,
-no Python user functions, no velocity projection (``integrator.choose_path`` falls back to
-the numpy path and says so). ``advance_batch`` runs many variants of one model in parallel
-threads (``numba.prange``).
+``integrator.PROGRESS_CHUNK`` steps to report progress and allow cancelling. The built-in magnitude
+laws (``Ramp``, ``Fourier``) run here with their derivatives; ``_recover`` computes the consistent rows
+of ``integrator.recover``. Limits: fixed step, no Python user functions, no velocity projection
+(``integrator.choose_path`` falls back to the numpy path and says so). ``advance_batch`` runs many
+variants of one model in parallel threads (``numba.prange``).
 """
 
 from __future__ import annotations
