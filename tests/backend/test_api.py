@@ -124,6 +124,9 @@ def test_job_runs_to_completion_json_and_csv(client, spec):
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/csv")
     rows = list(csv.reader(io.StringIO(r.text)))
     assert rows[0][0] == "shaft_deg" and "torque_nm" in rows[0] and len(rows) == 1441
+    report = client.get(f"/api/jobs/{created['id']}/report")
+    assert report.status_code == 200 and report.headers["content-type"].startswith("text/html")
+    assert "kinetostatic" in report.text and "<script src=\"http" not in report.text
     assert wait_gone(job["worker_pid"], 5)  # one process per job, gone when it is done
 
 

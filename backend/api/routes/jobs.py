@@ -3,12 +3,14 @@ import zlib
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Query, Response
+from fastapi.responses import HTMLResponse
 
 from backend.api.deps import RunnerDep, SettingsDep, StoreDep
 from backend.core.errors import ApiError
 from backend.export import result_csv
 from backend.jobs.store import JobRecord, JobStore
 from backend.jobs.submit import links, prepare, public, submit
+from backend.report import render_report
 from backend.schemas.errors import responses
 from backend.schemas.jobs import JobCreate, JobCreated, JobPublic, JobsPublic, ResultPublic
 
@@ -47,21 +49,34 @@ def get_job(job_id: str, store: StoreDep):
     return public(_job(store, job_id))
 
 
+def _result_text(store: JobStore, job: JobRecord) -> bytes:
+    """The stored result JSON of a finished job; 409 while there is none."""
+    if not job.final:
+        raise ApiError(409, f"job {job.id} is {job.status}; its result is not ready", code="not_ready")
+    blob = store.result(job.id) if job.has_result else None
+    if blob is None:
+        raise ApiError(409, f"job {job.id} {job.status} without a result: {job.message}", code="no_result")
+    return zlib.decompress(blob)
+
+
 @router.get("/{job_id}/result", response_model=ResultPublic,
             responses={**responses(404, 409, 422), 200: {"content": {"text/csv": {}}}})
 def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "json"):  # noqa: A002
     """The result JSON (the CLI's contract), or its series as CSV; 409 while there is no result."""
     job = _job(store, job_id)
-    if not job.final:
-        raise ApiError(409, f"job {job_id} is {job.status}; its result is not ready", code="not_ready")
-    blob = store.result(job_id) if job.has_result else None
-    if blob is None:
-        raise ApiError(409, f"job {job_id} {job.status} without a result: {job.message}", code="no_result")
-    text = zlib.decompress(blob)
+    text = _result_text(store, job)
     if format == "csv":
         return Response(result_csv(json.loads(text)), media_type="text/csv",
                         headers={"Content-Disposition": f'attachment; filename="{job.model}-{job_id}.csv"'})
     return Response(text, media_type="application/json")
+
+
+@router.get("/{job_id}/report", response_class=HTMLResponse,
+            responses={**responses(404, 409), 200: {"content": {"text/html": {}}}})
+def get_report(job_id: str, store: StoreDep):
+    """A self-contained HTML report of the result (thesis-appendix layout for a comparison)."""
+    job = _job(store, job_id)
+    return HTMLResponse(render_report(json.loads(_result_text(store, job))))
 
 
 @router.delete("/{job_id}", response_model=JobPublic, responses=responses(404))
