@@ -39,7 +39,7 @@ def api_schema(fuzz_app):
 OPERATIONS = [  # (method, path) of every documented operation; a test checks the list is complete.
     ("GET", "/api/health"), ("GET", "/api/presets"), ("GET", "/api/presets/{name}"), ("GET", "/api/models"),
     ("POST", "/api/validate"), ("POST", "/api/jobs"), ("GET", "/api/jobs"), ("GET", "/api/jobs/{job_id}"),
-    ("DELETE", "/api/jobs/{job_id}"), ("GET", "/api/jobs/{job_id}/result"),
+    ("DELETE", "/api/jobs/{job_id}"), ("GET", "/api/jobs/{job_id}/result"), ("GET", "/api/jobs/{job_id}/report"),
 ]
 
 

@@ -71,8 +71,8 @@ def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "j
     return Response(text, media_type="application/json")
 
 
-@router.get("/{job_id}/report", response_class=HTMLResponse,
-            responses={**responses(404, 409), 200: {"content": {"text/html": {}}}})
+@router.get("/{job_id}/report", response_class=Response,
+            responses={**responses(404, 409), 200: {"content": {"text/html": {"schema": {"type": "string"}}}}})
 def get_report(job_id: str, store: StoreDep):
     """A self-contained HTML report of the result (thesis-appendix layout for a comparison)."""
     job = _job(store, job_id)
