@@ -249,12 +249,13 @@ def initial_speed_rad_s(spec: Cranktrain, options: MbsOptions) -> tuple[float, s
     return float(rigid.scalars["initial_speed_rad_s"]), ""
 
 
-def _progress_adapter(progress, label: str):
+def _progress_adapter(progress, label: str, t_end: float):
+    """The integrator's ``progress(t, fraction)`` as the models' ``progress(fraction, message)``."""
     if progress is None:
         return None
 
     def report(t, fraction):
-        return progress(float(fraction), label)
+        return progress(float(fraction), f"{label}: simulated {t:.4g} of {t_end:.4g} s")
 
     return report
 
@@ -348,7 +349,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     t_end = options.total_cycles * cycle_rev * revolution_s + 4 * step  # a little past the last cycle
     started = time.perf_counter()
     sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
-                   progress=_progress_adapter(progress, "mbs"))
+                   progress=_progress_adapter(progress, "mbs", t_end))
     wall = time.perf_counter() - started
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations,
              "factorizations": sim.stats.factorizations, "solve_wall_s": wall, "initial_speed_rad_s": omega0}
@@ -514,13 +515,9 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     model = build_model(spec, omega0, options, load=_runup_load(spec, options, duration))
     step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
 
-    def report(t, fraction):
-        if progress is None:
-            return True
-        return progress(float(fraction), "mbs-runup")
-
     started = time.perf_counter()
-    sim = simulate(model.system, duration, step, rho_inf=options.rho_inf, path=options.path, progress=report)
+    sim = simulate(model.system, duration, step, rho_inf=options.rho_inf, path=options.path,
+                   progress=_progress_adapter(progress, "run-up", duration))
     wall = time.perf_counter() - started
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations, "solve_wall_s": wall,
              "initial_speed_rad_s": omega0, "time_step_s": step}
