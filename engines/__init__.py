@@ -27,6 +27,9 @@ module                   job
 ``mbs``                  model 4: general planar multibody engine (package)
 ``cranktrain_mbs``       model 4: the cranktrain built from mbs elements; steady state and run-up
 ``compare``              the models side by side with the thesis' Table-14 metric
+``sweep``                parameter sweeps of any model over a grid of description variants
+``sweep_executors``      where a sweep's points run: process pool, Dask cluster, or in process
+``studies``              the thesis' case studies (Table 14, flywheel, torsion, numerical damping)
 ``models``               the table of models and ``run_model``
 ``results``              ``ModelResult``
 ``options``              parsing of model options

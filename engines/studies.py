@@ -389,7 +389,8 @@ def run_thesis_study(quick: bool = False, executor=None, log=print, workers: int
 
     ``executor``: one of :mod:`engines.sweep`'s executors, shared by every sweep of the study (default: the
     one the environment chooses, a local process pool of ``workers`` processes or Dask)."""
-    from engines.sweep import SweepOptions, make_executor
+    from engines.sweep import SweepOptions
+    from engines.sweep_executors import make_executor
 
     own = executor is None
     if own:
