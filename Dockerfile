@@ -13,7 +13,11 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
 
 WORKDIR /app
 COPY . /app
+# The MBS run compiles the numba kernels into the package's cache, so the first job starts fast.
 RUN pip install -c constraints.txt /app \
+    && cranksim preset thesis-2cyl-gas > /tmp/warm.json \
+    && cranksim run /tmp/warm.json --model mbs -o steps_per_rev=50 -o settle_cycles=0 > /dev/null \
+    && rm /tmp/warm.json \
     && useradd --create-home --uid 10001 --shell /usr/sbin/nologin cranksim \
     && mkdir -p /data \
     && chown cranksim:cranksim /data
