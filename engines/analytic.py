@@ -60,7 +60,8 @@ INITIAL_SPEED_RTOL = 1e-14  # Relative tolerance of brentq on w0 (the absolute o
 MAX_BRACKET_STEPS = 80  # Doublings / halvings allowed when bracketing w0.
 DAMPING_RTOL = 1e-13  # Newton on the energy at phi0 stops at this relative periodicity defect.
 DAMPING_MAX_ITER = 60  # Newton iterations allowed for the damping load.
-DAMPING_ERROR_LIMIT = 1e-9  # Largest accepted relative error estimate (RK4 step vs double step) of w0.
+DAMPING_ERROR_WARN = 1e-9  # Relative error estimate of w0 (RK4 step vs double step) above which a warning says so ...
+DAMPING_ERROR_LIMIT = 1e-6  # ... and above which the damping-load solution is refused.
 NOMINAL_SPEED_RTOL = 0.01  # Damping load: warn when the mean speed is this far from the nominal one.
 ALPHA_CONSISTENCY_LIMIT = 1e-6  # Warn when alpha and w dw/dphi (spectral) differ by more than this relative.
 
@@ -251,7 +252,11 @@ def _solve_damping(spec: Cranktrain, grid: ShaftGrid, coefficient: float) -> Rig
     omega = np.sqrt(2.0 * energy[:-1] / grid.j_eff)
     w0 = float(omega[0])
     extra = {"damping_error_estimate": error, "critical_mean_speed_rpm": math.nan}
-    return RigidSolution(grid, omega, coefficient * omega, w0, crit, extra)
+    warnings = ()
+    if error > DAMPING_ERROR_WARN:
+        # A big flywheel makes the periodic energy ill-conditioned (one cycle barely changes it).
+        warnings = (f"damping load: the initial speed is accurate to about {error:.1g} (relative)",)
+    return RigidSolution(grid, omega, coefficient * omega, w0, crit, extra, warnings)
 
 
 def solve_rigid(spec: Cranktrain, options: AnalyticOptions | None = None) -> RigidSolution | ModelResult:

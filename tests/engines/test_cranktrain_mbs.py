@@ -6,7 +6,7 @@ from numpy.testing import assert_allclose
 
 from engines.analytic import AnalyticOptions, run_analytic
 from engines.cranktrain_mbs import MbsOptions, RunupOptions, run_mbs, run_mbs_runup
-from engines.description import Flywheel, Load
+from engines.description import Flywheel
 from engines.errors import SpecError
 from engines.gas import mean_gas_moment_nm
 from engines.kinetostatic import KinetostaticOptions, run_kinetostatic
@@ -36,7 +36,7 @@ def test_constant_speed_driver_reproduces_the_kinetostatic_model(name):
 def test_huge_flywheel_converges_to_the_kinetostatic_model():
     """Thesis 5.3.3: J_F = 1e6 kg m^2 leaves a speed fluctuation of ~1e-9, so the free force and torque
     match the kinetostatic model up to the time-integration error of the free motion (~1e-6)."""
-    spec = preset("thesis-1cyl-gas").with_changes(flywheel=Flywheel(inertia_kgm2=1e6), load=Load(kind="mean_gas"))
+    spec = preset("thesis-1cyl-gas").with_changes(flywheel=Flywheel(inertia_kgm2=1e6))  # damping load, Table 8
     mbs = run_mbs(spec, MbsOptions(settle_cycles=0, steps_per_rev=200))
     assert mbs.ok, mbs.message
     kin = run_kinetostatic(spec, KinetostaticOptions(step_deg=360 / 200))
