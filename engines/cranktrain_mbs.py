@@ -148,11 +148,13 @@ def gas_force_law(spec: Cranktrain, k: int, offset_rad: float) -> Fourier | None
                    phase=offset_rad - shift_rad)
 
 
-def build_model(spec: Cranktrain, omega0: float, options, load: Moment | None = None) -> CranktrainModel:
+def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = None,
+                load: Moment | None = None) -> CranktrainModel:
     """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``.
 
     ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the
     description's load on crank 1 when given (the run-up's drive)."""
+    options = options or MbsOptions()
     g, m = spec.geometry, spec.masses
     r, l, e = g.crank_radius_m, g.rod_length_m, g.pin_offset_m
     offsets = pin_offsets_rad(spec)
@@ -227,7 +229,7 @@ def build_model(spec: Cranktrain, omega0: float, options, load: Moment | None = 
 
     if load is not None:
         s.add_force(load)
-    elif getattr(options, "constant_speed", False):
+    elif options.constant_speed:
         for k in range(1, n + 1):
             s.add_joint(AngularVelocityDriver(f"driver{k}", body_i=f"crank{k}", body_j=GROUND, omega=omega0))
     elif spec.load.kind == "damping":
@@ -463,10 +465,6 @@ class RunupOptions:
             checks.number("drive_damping_nms_per_rad", self.drive_damping_nms_per_rad, 0.0, 1e9, lo_open=True)
         checks.choice("path", self.path, ("auto", "numpy", "compiled"))
 
-    @property
-    def constant_speed(self) -> bool:
-        return False
-
 
 def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Moment:
     """The load on crank 1 during the run-up: a constant reduced load, or the drive
@@ -512,7 +510,8 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     duration = (options.speed_to_rpm - options.speed_from_rpm) / options.rate_rpm_per_s
     if options.mode == "reduced_load":
         duration = options.max_time_s
-    model = build_model(spec, omega0, options, load=_runup_load(spec, options, duration))
+    shaft = MbsOptions(stiffness_factor=options.stiffness_factor)
+    model = build_model(spec, omega0, shaft, load=_runup_load(spec, options, duration))
     step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
 
     started = time.perf_counter()
