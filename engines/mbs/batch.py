@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from .constants import NEWTON_RTOL
 from .generalized_alpha import (
     SingularSystemError,
     chung_hulbert,
@@ -27,7 +28,7 @@ SHARED_TABLES = ("c_type", "c_idx", "c_row", "c_neq", "f_type", "f_law", "f_idx"
 
 
 def simulate_batch(
-    systems, t_end, step, *, rho_inf=0.9, t_start=0.0, newton_atol=1e-12, newton_rtol=1e-10, store_every=1
+    systems, t_end, step, *, rho_inf=0.9, t_start=0.0, newton_atol=1e-12, newton_rtol=NEWTON_RTOL, store_every=1
 ):
     """Integrate V variants of one model with fixed steps; return a list of V ``SimulationResult``.
 

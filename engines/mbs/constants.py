@@ -6,6 +6,8 @@ integrator paths and the results refer to the names defined here.
 
 GROUND = "ground"  # Reserved body name of the inertial frame (pose 0, no coordinates).
 COORDINATES_PER_BODY = 3  # Planar rigid body: x, y of the centre of mass and the angle theta.
+NEWTON_RTOL = 1e-12  # Default Newton tolerance relative to the step increment: modified Newton stops short
+# on the same side every step, and 1e-10 let the velocity error add up to 2e-5 over 100 revolutions.
 
 # Status of a simulation result.
 STATUS_SUCCESS = "success"  # Reached t_end.

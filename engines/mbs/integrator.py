@@ -53,6 +53,7 @@ import numpy as np
 from .constants import (
     CODE_MESSAGES,
     CODE_SUCCESS,
+    NEWTON_RTOL,
     PATH_COMPILED,
     PATH_NUMPY,
     PATHS,
@@ -127,7 +128,7 @@ def simulate(
     t_start: float = 0.0,
     adaptive: bool = False,
     newton_atol: float = 1e-12,
-    newton_rtol: float = 1e-10,
+    newton_rtol: float = NEWTON_RTOL,
     error_atol: float = 1e-6,
     error_rtol: float = 1e-4,
     min_step: float | None = None,
@@ -155,7 +156,7 @@ def simulate(
     adaptive : bool
         Adaptive step size with the local error estimate (numpy path).
     newton_atol, newton_rtol : float
-        Newton tolerance on the position increment [m or rad].
+        Newton tolerance on the position increment [m or rad] (default rtol ``constants.NEWTON_RTOL``).
     error_atol, error_rtol : float
         Adaptive mode: tolerance of the local position error.
     min_step, max_step : float, optional
