@@ -298,12 +298,14 @@ def _histories(model: CranktrainModel, sim) -> _Histories:
     mount = sim.reaction("mount")
     g = spec.geometry
     top = math.sqrt((g.crank_radius_m + g.rod_length_m) ** 2 - g.pin_offset_m**2)
-    travel, block_vertical, block_horizontal = [], [], []
+    travel, block_vertical, block_horizontal, bearing_vertical, bearing_horizontal = [], [], [], [], []
     for k, cyl in enumerate(spec.cylinders, start=1):
         bank = math.radians(cyl.bank_deg)
         axis = (-math.sin(bank), math.cos(bank))
         travel.append(top - (sim.coordinate(f"piston{k}", "x") * axis[0] + sim.coordinate(f"piston{k}", "y") * axis[1]))
         bearing, liner = sim.reaction(f"bearing{k}"), sim.reaction(f"liner{k}")
+        bearing_vertical.append(bearing.fy)
+        bearing_horizontal.append(-bearing.fx)
         fx, fy = bearing.fx + liner.fx, bearing.fy + liner.fy
         if f"gas{k}" in system.forces:
             force = system.forces[f"gas{k}"]
@@ -319,6 +321,8 @@ def _histories(model: CranktrainModel, sim) -> _Histories:
         "piston_travel_m": np.array(travel),
         "cylinder_free_force_vertical_n": np.array(block_vertical),
         "cylinder_free_force_horizontal_n": np.array(block_horizontal),
+        "bearing_force_vertical_n": np.array(bearing_vertical),
+        "bearing_force_horizontal_n": np.array(bearing_horizontal),
     }
     return _Histories(shaft.shaft_rad, signals)
 
@@ -380,7 +384,8 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     mean_omega = options.cycles * cycle / kept
     omega = series["omega_rad_s"]
     per_crank = {name: series.pop(name) for name in ("piston_travel_m", "cylinder_free_force_vertical_n",
-                                                     "cylinder_free_force_horizontal_n")}
+                                                     "cylinder_free_force_horizontal_n", "bearing_force_vertical_n",
+                                                     "bearing_force_horizontal_n")}
     z = np.array([c.axial_position_m for c in spec.cylinders])[:, None]
     series["free_moment_transverse_nm"] = (z * per_crank["cylinder_free_force_vertical_n"]).sum(axis=0)
     series["free_moment_vertical_nm"] = (z * per_crank["cylinder_free_force_horizontal_n"]).sum(axis=0)
@@ -391,7 +396,9 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     series = {"shaft_deg": np.rad2deg(grid - start), **series}
     cylinders = [{"piston_travel_m": per_crank["piston_travel_m"][k],
                   "free_force_vertical_n": per_crank["cylinder_free_force_vertical_n"][k],
-                  "free_force_horizontal_n": per_crank["cylinder_free_force_horizontal_n"][k]}
+                  "free_force_horizontal_n": per_crank["cylinder_free_force_horizontal_n"][k],
+                  "bearing_force_vertical_n": per_crank["bearing_force_vertical_n"][k],
+                  "bearing_force_horizontal_n": per_crank["bearing_force_horizontal_n"][k]}
                  for k in range(spec.n_cylinders)]
     sections = series["section_moment_nm"]
     scalars = {

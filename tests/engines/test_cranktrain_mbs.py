@@ -252,3 +252,17 @@ def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
     for peak in mbs_peaks[mbs_peaks > 5000]:
         stationary = sweep_amplitude[np.argmin(np.abs(sweep_speed - peak * 1.0287))]
         assert abs(amplitude[speed == peak][0] / stationary - 1.0) < 0.1
+
+
+def test_main_bearing_reactions_against_the_kinetostatic_forces():
+    """At constant speed with a massless rod, the crank hands the block the rod force: vertically the free
+    force minus the gas force (the gas reaction sits on the cylinder head), horizontally the piston side
+    force F_P tan(beta) (the liner takes it back from the piston)."""
+    spec = preset("thesis-1cyl-gas")
+    mbs = run_mbs(spec, MbsOptions(constant_speed=True, settle_cycles=0, steps_per_rev=200))
+    kin = run_kinetostatic(spec, KinetostaticOptions(step_deg=360 / 200))
+    bearing, cylinder = mbs.cylinders[0], kin.cylinders[0]
+    scale = np.abs(cylinder["gas_force_n"]).max()
+    assert_allclose(bearing["bearing_force_vertical_n"], kin.series["free_force_vertical_n"] - cylinder["gas_force_n"],
+                    atol=1e-9 * scale)
+    assert_allclose(bearing["bearing_force_horizontal_n"], cylinder["side_force_n"], atol=1e-9 * scale)
