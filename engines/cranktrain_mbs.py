@@ -284,6 +284,7 @@ def _shaft_histories(model: CranktrainModel, sim) -> _Histories:
         "omega_rad_s": crank_omega[0],
         "alpha_rad_s2": crank_alpha[0],
         "crank_speed_rad_s": crank_omega,
+        "crank_acceleration_rad_s2": crank_alpha,
         "section_moment_nm": section,
         "twist_rad": twist,
         "time_s": sim.t,
@@ -392,6 +393,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     series["section_moment_nm"] = list(series["section_moment_nm"])
     series["twist_rad"] = list(series["twist_rad"])
     series["crank_speed_rad_s"] = list(series["crank_speed_rad_s"])
+    series["crank_acceleration_rad_s2"] = list(series["crank_acceleration_rad_s2"])
     series["time_s"] = series["time_s"] - series["time_s"][0]
     series = {"shaft_deg": np.rad2deg(grid - start), **series}
     cylinders = [{"piston_travel_m": per_crank["piston_travel_m"][k],

@@ -96,7 +96,7 @@ def test_result_contract_names():
     d = mbs.to_dict()
     series = d["series"]
     assert {"shaft_deg", "omega_rad_s", "free_force_vertical_n", "free_force_horizontal_n", "torque_nm",
-            "section_moment_nm", "crank_speed_rad_s"} <= set(series)
+            "section_moment_nm", "crank_speed_rad_s", "crank_acceleration_rad_s2"} <= set(series)
     assert len(series["section_moment_nm"]) == 1 and len(series["crank_speed_rad_s"]) == 2
     assert len(series["cylinders"]) == 2 and "piston_travel_m" in series["cylinders"][0]
     assert {"mean_speed_rpm", "cyclic_irregularity", "solve_wall_s", "steps", "newton_iterations"} <= set(d["scalars"])
