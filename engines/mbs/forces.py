@@ -152,6 +152,26 @@ class _Force:
 
 
 @dataclass(frozen=True)
+class _PairForce(_Force):
+    """A force element between two bodies (action on one, reaction on the other)."""
+
+    body_i: str = ""
+    body_j: str = ""
+
+    def __post_init__(self):
+        super().__post_init__()
+        object.__setattr__(self, "body_i", check_body_name("body_i", self.body_i))
+        object.__setattr__(self, "body_j", check_body_name("body_j", self.body_j))
+
+    @property
+    def bodies(self):
+        return self.body_i, self.body_j
+
+    def law_code(self) -> int:
+        return LAW_CONSTANT
+
+
+@dataclass(frozen=True)
 class Moment(_Force):
     """Moment [Nm] on ``body`` (counter-clockwise positive), reacted by ground.
 
@@ -196,7 +216,7 @@ class Moment(_Force):
 
 
 @dataclass(frozen=True)
-class RotationalSpringDamper(_Force):
+class RotationalSpringDamper(_PairForce):
     """Torsional spring-damper between two bodies (a crankshaft section, an absolute damper).
 
     ``M = stiffness (theta_j - theta_i - free_angle) + damping (omega_j - omega_i)`` acts on
@@ -204,25 +224,14 @@ class RotationalSpringDamper(_Force):
     Units: Nm/rad, Nm s/rad, rad.
     """
 
-    body_i: str = ""
-    body_j: str = ""
     stiffness: float = 0.0
     damping: float = 0.0
     free_angle: float | None = None
 
     def __post_init__(self):
         super().__post_init__()
-        object.__setattr__(self, "body_i", check_body_name("body_i", self.body_i))
-        object.__setattr__(self, "body_j", check_body_name("body_j", self.body_j))
         object.__setattr__(self, "stiffness", _finite("stiffness", self.stiffness))
         object.__setattr__(self, "damping", _finite("damping", self.damping))
-
-    @property
-    def bodies(self):
-        return self.body_i, self.body_j
-
-    def law_code(self) -> int:
-        return LAW_CONSTANT
 
     def kernel(self, pose_i, pose_j):
         free = pose_j[2] - pose_i[2] if self.free_angle is None else float(self.free_angle)
@@ -230,7 +239,7 @@ class RotationalSpringDamper(_Force):
 
 
 @dataclass(frozen=True)
-class PointForce(_Force):
+class PointForce(_PairForce):
     """Force of magnitude F [N] between point_i on body i and point_j on body j.
 
     ``direction=None``: along the line from P_i to P_j; F > 0 pushes the points apart
@@ -241,8 +250,6 @@ class PointForce(_Force):
     crank angle), or ``F = function(t, q, v)``.
     """
 
-    body_i: str = ""
-    body_j: str = ""
     point_i: tuple[float, float] = (0.0, 0.0)
     point_j: tuple[float, float] = (0.0, 0.0)
     value: float = 0.0
@@ -252,8 +259,6 @@ class PointForce(_Force):
 
     def __post_init__(self):
         super().__post_init__()
-        object.__setattr__(self, "body_i", check_body_name("body_i", self.body_i))
-        object.__setattr__(self, "body_j", check_body_name("body_j", self.body_j))
         object.__setattr__(self, "point_i", check_point("point_i", self.point_i))
         object.__setattr__(self, "point_j", check_point("point_j", self.point_j))
         object.__setattr__(self, "value", _finite("value", self.value))
@@ -264,10 +269,6 @@ class PointForce(_Force):
                 raise ValueError("direction must be a nonzero vector")
             object.__setattr__(self, "direction", (ux / norm, uy / norm))
         self.check_function((Fourier,))
-
-    @property
-    def bodies(self):
-        return self.body_i, self.body_j
 
     def law_code(self) -> int:
         if self.function is not None:
@@ -281,15 +282,13 @@ class PointForce(_Force):
 
 
 @dataclass(frozen=True)
-class TranslationalSpringDamper(_Force):
+class TranslationalSpringDamper(_PairForce):
     """Linear spring-damper between point_i and point_j along their connecting line.
 
     Tension ``T = stiffness (|d| - free_length) + damping d|d|/dt`` pulls the points together
     (d = P_j - P_i). ``free_length=None`` takes the initial distance. Units: N/m, N s/m, m.
     """
 
-    body_i: str = ""
-    body_j: str = ""
     point_i: tuple[float, float] = (0.0, 0.0)
     point_j: tuple[float, float] = (0.0, 0.0)
     stiffness: float = 0.0
@@ -298,19 +297,10 @@ class TranslationalSpringDamper(_Force):
 
     def __post_init__(self):
         super().__post_init__()
-        object.__setattr__(self, "body_i", check_body_name("body_i", self.body_i))
-        object.__setattr__(self, "body_j", check_body_name("body_j", self.body_j))
         object.__setattr__(self, "point_i", check_point("point_i", self.point_i))
         object.__setattr__(self, "point_j", check_point("point_j", self.point_j))
         object.__setattr__(self, "stiffness", _finite("stiffness", self.stiffness))
         object.__setattr__(self, "damping", _finite("damping", self.damping))
-
-    @property
-    def bodies(self):
-        return self.body_i, self.body_j
-
-    def law_code(self) -> int:
-        return LAW_CONSTANT
 
     def kernel(self, pose_i, pose_j):
         if self.free_length is None:
