@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 from backend.export import result_csv
-from engines.description import from_dict, to_dict
-from engines.errors import SpecError
+from engines.description.cranktrain import from_dict, to_dict
+from engines.description.errors import SpecError
 from engines.models import MODELS, available_models, run_model
 from engines.presets import describe_presets, preset
 
@@ -75,7 +75,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_study(args) -> int:
-    from engines.studies import run_thesis_study, write_outputs
+    from engines.studies.thesis import run_thesis_study, write_outputs
 
     if args.name != "thesis":
         raise SpecError("NAME", f"unknown study {args.name!r}; known: thesis")

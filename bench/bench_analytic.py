@@ -6,9 +6,9 @@ evaluates the dynamic forces on the 0.5 deg grid; the damping load (thesis-1cyl-
 
 import timeit
 
-from engines.analytic import run_analytic
-from engines.flywheel_sizing import run_flywheel_sizing
 from engines.presets import preset
+from engines.rigid_shaft.analytic import run_analytic
+from engines.rigid_shaft.flywheel_sizing import run_flywheel_sizing
 
 
 def main() -> None:

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import httpx
 
-from engines.description import to_dict
+from engines.description.cranktrain import to_dict
 from engines.presets import preset
 from tests.backend.server import Server
 

@@ -41,7 +41,7 @@ from functools import partial
 
 import numpy as np
 
-from engines.cranktrain_mbs import (
+from engines.cranktrain_mbs.model import (
     MbsOptions,
     RunupOptions,
     build_model,

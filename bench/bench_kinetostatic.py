@@ -7,8 +7,8 @@ spreadsheet-style implementation does). Run: ``python -m bench.bench_kinetostati
 import math
 import timeit
 
-from engines.gas import gas_force_n
-from engines.kinetostatic import KinetostaticOptions, run_kinetostatic, shaft_grid_deg
+from engines.gas.pressure import gas_force_n
+from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic, shaft_grid_deg
 from engines.presets import preset
 
 TARGET_MS = 1.0  # Issue 2: kinetostatic model for 4 cylinders over 1440 angles.

@@ -15,8 +15,8 @@ import numpy as np
 
 from engines.models import run_model
 from engines.presets import preset
-from engines.sweep import SweepOptions, run_sweep
-from engines.sweep_executors import PoolExecutor
+from engines.studies.executors import PoolExecutor
+from engines.studies.sweep import SweepOptions, run_sweep
 
 TARGET_POINTS = 200  # The sweep size.
 

@@ -14,11 +14,11 @@ import timeit
 
 import numpy as np
 
-from engines import gas
-from engines.kinetostatic import crank_moments_nm, shaft_grid_deg
+from engines.gas import pressure as gas
+from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg
 from engines.presets import preset
-from engines.torsion import cycle_spectrum, equivalent_model, synthesise
-from engines.torsion_sweep import FrequencySweepOptions, half_peak_to_peak, run_frequency_sweep, synthesis_samples
+from engines.torsion.chain import cycle_spectrum, equivalent_model, synthesise
+from engines.torsion.sweep import FrequencySweepOptions, half_peak_to_peak, run_frequency_sweep, synthesis_samples
 
 TARGET_MS = 50.0  # Issue 6: 1000 speeds of thesis-4cyl-gas with 50 harmonics.
 OPTIONS = FrequencySweepOptions(speed_from_rpm=1000.0, speed_to_rpm=6994.0, speed_step_rpm=6.0, harmonics=50)

@@ -1,7 +1,7 @@
 """The table of models: name -> module, options class and run function, with one way to run any of them.
 
 Every model module exposes an options dataclass and ``run_<model>(spec, options, progress=None)``
-returning a :class:`~engines.results.ModelResult`. A progress callback
+returning a :class:`~engines.core.results.ModelResult`. A progress callback
 ``progress(fraction, message) -> bool`` may be passed to every model; a model that runs long
 calls it now and then and stops with status ``"cancelled"`` when it returns False. Invalid
 options raise SpecError naming ``options.<key>``. Modules are imported on first use, so a model
@@ -12,9 +12,9 @@ import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from engines.description import Cranktrain
-from engines.options import parse_options
-from engines.results import ModelResult, failed, non_finite_names
+from engines.core.options import parse_options
+from engines.core.results import ModelResult, failed, non_finite_names
+from engines.description.cranktrain import Cranktrain
 
 Progress = Callable[[float, str], bool]
 
@@ -35,23 +35,24 @@ class ModelEntry:
 
 
 MODELS: dict[str, ModelEntry] = {
-    "kinetostatic": ModelEntry("engines.kinetostatic", "KinetostaticOptions", "run_kinetostatic",
+    "kinetostatic": ModelEntry("engines.kinetostatic.model", "KinetostaticOptions", "run_kinetostatic",
                                "constant crank speed: piston kinematics, mass and gas forces, free forces, torque"),
-    "analytic": ModelEntry("engines.analytic", "AnalyticOptions", "run_analytic",
+    "analytic": ModelEntry("engines.rigid_shaft.analytic", "AnalyticOptions", "run_analytic",
                            "rigid shaft, energy method: fluctuating speed, steady-state load, initial speed"),
-    "flywheel-sizing": ModelEntry("engines.flywheel_sizing", "FlywheelSizingOptions", "run_flywheel_sizing",
+    "flywheel-sizing": ModelEntry("engines.rigid_shaft.flywheel_sizing", "FlywheelSizingOptions", "run_flywheel_sizing",
                                   "flywheel inertia for a target cyclic irregularity"),
-    "frequency": ModelEntry("engines.torsion_response", "FrequencyOptions", "run_frequency",
+    "frequency": ModelEntry("engines.torsion.response", "FrequencyOptions", "run_frequency",
                             "equivalent torsional model, forced response in the frequency domain at one speed"),
-    "frequency-sweep": ModelEntry("engines.torsion_sweep", "FrequencySweepOptions", "run_frequency_sweep",
+    "frequency-sweep": ModelEntry("engines.torsion.sweep", "FrequencySweepOptions", "run_frequency_sweep",
                                   "torsional response against engine speed, critical speeds, Campbell data"),
-    "mbs": ModelEntry("engines.cranktrain_mbs", "MbsOptions", "run_mbs",
+    "mbs": ModelEntry("engines.cranktrain_mbs.model", "MbsOptions", "run_mbs",
                       "multibody simulation started in steady state"),
-    "mbs-runup": ModelEntry("engines.cranktrain_mbs", "RunupOptions", "run_mbs_runup",
+    "mbs-runup": ModelEntry("engines.cranktrain_mbs.model", "RunupOptions", "run_mbs_runup",
                             "multibody run-up over speed: transient torsional response"),
-    "compare": ModelEntry("engines.compare", "CompareOptions", "run_compare",
+    "compare": ModelEntry("engines.studies.compare", "CompareOptions", "run_compare",
                           "kinetostatic, analytic, MBS and frequency side by side with the Table-14 metric"),
-    "sweep": ModelEntry("engines.sweep", "SweepOptions", "run_sweep", "one model over a grid of description variants"),
+    "sweep": ModelEntry("engines.studies.sweep", "SweepOptions", "run_sweep",
+                        "one model over a grid of description variants"),
 }
 
 

@@ -8,7 +8,7 @@ relative damping, 4000 rpm, flywheel 1 kg m^2 unless the thesis says otherwise.
 import math
 from collections.abc import Callable
 
-from engines.description import (
+from engines.description.cranktrain import (
     Crankshaft,
     Cranktrain,
     Cylinder,

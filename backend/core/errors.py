@@ -1,7 +1,7 @@
 """One error shape for every failure: ``{"error": code, "detail": text, "fields": [{"path", "message"}]}``.
 
 Pydantic validation errors become dotted paths (``geometry.rod_length_m``, ``cylinders[0].tdc_deg``),
-engine :class:`~engines.errors.SpecError` keeps its ``.field``. A catch-all handler logs anything
+engine :class:`~engines.description.errors.SpecError` keeps its ``.field``. A catch-all handler logs anything
 unexpected and answers with the same shape (status 500) as a last resort.
 """
 
@@ -12,7 +12,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from engines.errors import SpecError
+from engines.description.errors import SpecError
 
 log = logging.getLogger("cranksim.api")
 

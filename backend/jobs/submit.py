@@ -10,8 +10,8 @@ from backend.jobs.hashing import canonical_json, content_hash, normalised_option
 from backend.jobs.limits import check_steps
 from backend.jobs.store import JobRecord, JobStore
 from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
-from engines.description import from_dict, to_dict
-from engines.errors import SpecError
+from engines.description.cranktrain import from_dict, to_dict
+from engines.description.errors import SpecError
 from engines.models import model_options
 
 

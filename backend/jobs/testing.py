@@ -9,9 +9,9 @@ termination backstop is exercised.
 import time
 from dataclasses import dataclass
 
-from engines import checks
+from engines.core.results import ModelResult
+from engines.description import checks
 from engines.models import MODELS, ModelEntry
-from engines.results import ModelResult
 
 NAME = "test-sleep"  # Model name of the test model.
 

@@ -17,8 +17,8 @@ import traceback
 import zlib
 
 from backend.jobs.catalog import available_models
-from engines.description import from_dict
-from engines.errors import SpecError
+from engines.description.cranktrain import from_dict
+from engines.description.errors import SpecError
 from engines.models import run_model
 
 PROGRESS_INTERVAL_S = 0.1  # Shortest time between two progress messages.

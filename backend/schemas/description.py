@@ -1,16 +1,16 @@
 """The cranktrain description JSON as pydantic models: field names and types, nothing more.
 
-Every class mirrors a dataclass of :mod:`engines.description` field for field (a test checks it),
-forbids unknown fields and takes its string flags from :mod:`engines.constants`. Ranges and the
+Every class mirrors a dataclass of :mod:`engines.description.cranktrain` field for field (a test checks it),
+forbids unknown fields and takes its string flags from :mod:`engines.description.constants`. Ranges and the
 cross-field rules live in the engines only: the API parses with these models for types, then
-calls ``engines.description.from_dict`` on ``model_dump(exclude_unset=True)``.
+calls ``engines.description.cranktrain.from_dict`` on ``model_dump(exclude_unset=True)``.
 """
 
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict
 
-from engines.constants import CYCLES, GAS_KINDS, LOAD_KINDS
+from engines.description.constants import CYCLES, GAS_KINDS, LOAD_KINDS
 
 Cycle = Literal[CYCLES]
 LoadKind = Literal[LOAD_KINDS]
@@ -95,11 +95,11 @@ class CranktrainIn(_Strict):
     gas: GasIn = GasIn()
 
     def engine_dict(self) -> dict:
-        """What the client sent, typed, for ``engines.description.from_dict`` (its defaults apply)."""
+        """What the client sent, typed, for ``engines.description.cranktrain.from_dict`` (its defaults apply)."""
         return self.model_dump(exclude_unset=True)
 
 
-MIRRORS = {  # Schema class -> name of the engines.description dataclass it mirrors.
+MIRRORS = {  # Schema class -> name of the engines.description.cranktrain dataclass it mirrors.
     CylinderIn: "Cylinder",
     GeometryIn: "Geometry",
     MassesIn: "Masses",

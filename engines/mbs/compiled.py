@@ -3,22 +3,42 @@
 Same scheme, same predictor, same Newton test and the same modified-Newton refresh rules as
 the numpy path, so both give the same numbers to round-off and Newton tolerance; the element
 equations are the very functions of ``kernels.py``. Everything per step happens inside one
-compiled call (no Python, no allocation); ``simulate`` calls it in chunks of
-``integrator.PROGRESS_CHUNK`` steps to report progress and allow cancelling. The built-in magnitude
+compiled call (no Python, no allocation); ``run_compiled`` calls it in chunks of at most
+``PROGRESS_CHUNK`` steps to report progress and allow cancelling. The built-in magnitude
 laws (``Ramp``, ``Fourier``) run here with their derivatives; ``_recover`` computes the consistent rows
 of ``integrator.recover``. Limits: fixed step, no Python user functions, no velocity projection
 (``integrator.choose_path`` falls back to the numpy path and says so). ``advance_batch`` runs many
-variants of one model in parallel threads (``numba.prange``).
+variants of one model in parallel threads (``numba.prange``), ``run_batch`` drives it.
+
+Importing this module imports numba: only ``integrator.compiled_module`` does, once it has chosen
+the compiled path (the numpy path never needs numba).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
+from numba.extending import register_jitable
 
-from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, LAW_FOURIER
-from .generalized_alpha import DIVERGENCE_RATE, NEWTON_MAXITER, REFRESH_RATE, SINGULAR_RCOND
+from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, LAW_FOURIER, PATH_COMPILED
+from .generalized_alpha import (
+    DIVERGENCE_RATE,
+    NEWTON_MAXITER,
+    REFRESH_RATE,
+    SINGULAR_RCOND,
+    chung_hulbert,
+    fixed_steps,
+    starting_acceleration,
+)
 from .kernels import constraint_kernel, force_kernel, fourier_law
+from .results import SolverStatistics, compiled_result, failed_at_start
+
+PROGRESS_CHUNK = 2000  # Most steps between progress callbacks ...
+PROGRESS_CALLS = 50  # ... which come at least this often per run (chunks of >= MIN_CHUNK steps).
+MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
+
+for _kernel in (constraint_kernel, force_kernel, fourier_law):  # the element equations, compiled inline
+    register_jitable(_kernel)
 
 
 @njit(cache=True)
@@ -416,15 +436,7 @@ def new_workspace(assembly, state, a0):
 
 def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note):
     """Fixed-step run on the compiled path; returns a ``SimulationResult`` (see ``integrator``)."""
-    import math
-
-    from .generalized_alpha import chung_hulbert, starting_acceleration
-    from .integrator import MIN_CHUNK, PROGRESS_CALLS, PROGRESS_CHUNK, TIME_EPS, _compiled_result
-    from .results import SolverStatistics
-
-    span = t_end - t0
-    nsteps = max(1, math.ceil(span / step * (1.0 - TIME_EPS)))
-    h = span / nsteps
+    nsteps, h = fixed_steps(t0, t_end, step)
     am, af, beta, gamma = chung_hulbert(rho_inf)
     q, v, qdd, lam = state0
     a0 = starting_acceleration(assembly, t0, q, v, qdd, (am - af) * h)
@@ -465,4 +477,59 @@ def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_e
     )
     stats_obj = SolverStatistics(int(stats[2]), int(stats[0]), int(stats[1]), 0)
     t_fail = t0 + (done + 1) * h
-    return _compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at)
+    return compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at, compiled_reactions)
+
+
+def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, rtol, store_every):
+    """``advance_batch`` over V assemblies of one topology (``batch.simulate_batch`` checked them).
+
+    ``states[k]`` is the consistent initial state of variant k (ignored for the indices in ``failed``,
+    a dict ``{k: reason}``); returns a list of V ``SimulationResult``.
+    """
+    nsteps, h = fixed_steps(t_start, t_end, step)
+    am, af, beta, gamma = chung_hulbert(rho_inf)
+    ref = assemblies[0]
+    V, n, m = len(assemblies), ref.n, ref.m
+    workspaces = []
+    for k, asm in enumerate(assemblies):
+        st = states[k]
+        a0 = np.zeros(n) if k in failed else starting_acceleration(asm, t_start, st[0], st[1], st[2], (am - af) * h)
+        workspaces.append(new_workspace(asm, st, a0))
+    stack = [np.stack([ws[i] for ws in workspaces]) for i in range(len(workspaces[0]))]
+    mass = np.stack([a.mass for a in assemblies])
+    grav = np.stack([a.gravity_force for a in assemblies])
+    c_par = np.stack([a.c_par for a in assemblies])
+    f_par = np.stack([a.f_par for a in assemblies])
+    f_ldata = np.stack([a.f_ldata for a in assemblies])
+    rows_max = nsteps // store_every + 2
+    out_q, out_v, out_a = (np.zeros((V, rows_max, n)) for _ in range(3))
+    out_lam = np.zeros((V, rows_max, m))
+    stats = np.zeros((V, 3), dtype=np.int64)
+    codes = np.zeros(V, dtype=np.int64)
+    done = np.zeros(V, dtype=np.int64)
+    written = np.zeros(V, dtype=np.int64)
+    coef = np.array([am, af, beta, gamma, h, atol, rtol])
+    advance_batch(mass, grav, ref.c_type, ref.c_idx, ref.c_row, ref.c_neq, c_par, ref.f_type, ref.f_law,
+                  ref.f_idx, f_par, ref.f_lidx, f_ldata, coef, t_start, nsteps, store_every, *stack, out_q,
+                  out_v, out_a, out_lam, stats, codes, done, written)
+    steps = np.arange(store_every - 1, nsteps, store_every)
+    if steps.size == 0 or steps[-1] != nsteps - 1:
+        steps = np.append(steps, nsteps - 1)
+    results = []
+    for k, asm in enumerate(assemblies):
+        if k in failed:
+            results.append(failed_at_start(asm, t_start, failed[k], PATH_COMPILED, "batch"))
+            continue
+        st = states[k]
+        d, w = int(done[k]), int(written[k])
+        arrays = (
+            np.concatenate([[t_start], t_start + (steps[:w] + 1) * h]),
+            np.vstack([st[0], out_q[k, :w]]),
+            np.vstack([st[1], out_v[k, :w]]),
+            np.vstack([st[2], out_a[k, :w]]),
+            np.vstack([np.reshape(st[3], (1, m)), out_lam[k, :w]]),
+        )
+        s = SolverStatistics(int(stats[k, 2]), int(stats[k, 0]), int(stats[k, 1]), 0)
+        results.append(compiled_result(asm, arrays, int(codes[k]), d, t_start + (d + 1) * h, s, "batch", None,
+                                       compiled_reactions))
+    return results

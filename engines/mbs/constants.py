@@ -19,6 +19,10 @@ STATUSES = (STATUS_SUCCESS, STATUS_FAILED, STATUS_CANCELLED)
 PATH_NUMPY = "numpy"  # Python loop, scipy LU, element kernels interpreted.
 PATH_COMPILED = "compiled"  # Whole run inside one numba-compiled loop.
 PATHS = ("auto", PATH_NUMPY, PATH_COMPILED)
+NUMBA_SWITCH = "CRANKSIM_NUMBA"  # Environment variable: "0" (or "false", "no", "off") keeps numba out.
+NUMBA_OFF_VALUES = ("0", "false", "no", "off")  # Values of NUMBA_SWITCH that switch the compiled path off.
+
+TIME_EPS = 1e-12  # Relative slack when comparing times (both paths, the batch mode).
 
 # Integer codes of the constraint kernels (joints.py builds them, kernels.py evaluates them).
 C_REVOLUTE = 0  # Coincident points: 2 equations.

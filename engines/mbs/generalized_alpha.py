@@ -35,6 +35,8 @@ import math
 import numpy as np
 from scipy.linalg import LinAlgWarning, lu_factor, lu_solve
 
+from .constants import TIME_EPS
+
 NEWTON_MAXITER = 8  # Maximum Newton iterations in one attempt of a step.
 REFRESH_RATE = 0.3  # Refactorize at the next step if the contraction rate exceeded this.
 REFRESH_ITERATIONS = 4  # ... or if a step needed more iterations than this.
@@ -42,6 +44,13 @@ DIVERGENCE_RATE = 0.9  # An increment ratio above this means the iteration does 
 PROJECTION_TOL = 1e-12  # Constraint residual to which initial positions are projected [m, rad].
 PROJECTION_MAXITER = 20  # Gauss-Newton iterations of that projection.
 SINGULAR_RCOND = 1e-14  # Reciprocal pivot ratio below which a factorization counts as singular.
+
+
+def fixed_steps(t0, t_end, step):
+    """``(nsteps, h)``: the fewest equal steps of at most ``step`` that end exactly at ``t_end``."""
+    span = t_end - t0
+    nsteps = max(1, math.ceil(span / step * (1.0 - TIME_EPS)))
+    return nsteps, span / nsteps
 
 
 def chung_hulbert(rho_inf: float) -> tuple[float, float, float, float]:

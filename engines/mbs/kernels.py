@@ -3,8 +3,8 @@
 Every element acts on the local coordinate vector ``qe = (x_i, y_i, theta_i, x_j, y_j,
 theta_j)`` of its two bodies (a ground side is the zero pose and its columns are dropped by
 the assembly). The functions are plain Python on scalars and small arrays, so the same source
-runs interpreted (the numpy path) and compiled by numba inside the fast loop
-(``register_jitable``; without numba they are ordinary functions).
+runs interpreted (the numpy path) and compiled by numba inside the fast loop: ``compiled.py``
+registers them with ``register_jitable`` when it is imported, so this module never imports numba.
 
 Notation: ``A(theta)`` rotation matrix, ``s`` a body point, ``A s`` its offset from the centre
 of mass, ``B s = dA/dtheta s`` (= ``A s`` turned by +90 degrees), ``d = P_j - P_i`` and
@@ -44,15 +44,6 @@ from .constants import (
     LAW_USER,
 )
 
-try:  # numba is optional: the kernels are plain functions without it.
-    from numba.extending import register_jitable
-except ImportError:  # pragma: no cover - exercised only without numba
-
-    def register_jitable(function):
-        return function
-
-
-@register_jitable
 def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
     """Evaluate one constraint element (see the module docstring for the outputs)."""
     ci = math.cos(qe[2])
@@ -145,7 +136,6 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
         return
 
 
-@register_jitable
 def fourier_law(data, start, harmonics, angle):
     """``(F, dF/dangle)`` of ``F = a0 + sum_k c_k cos(k x) + d_k sin(k x)``, ``x = s (angle - theta0)``.
 
@@ -171,7 +161,6 @@ def fourier_law(data, start, harmonics, angle):
     return value, s * slope
 
 
-@register_jitable
 def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
     """Evaluate one force element; ``ext`` is the user-function value (``LAW_USER``) or the
     Fourier series (``LAW_FOURIER``), 0 otherwise."""

@@ -16,7 +16,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .constants import C_ANGULAR_VELOCITY, C_DISTANCE, STATUS_SUCCESS
+from .constants import (
+    C_ANGULAR_VELOCITY,
+    C_DISTANCE,
+    CODE_MESSAGES,
+    CODE_SUCCESS,
+    PATH_COMPILED,
+    STATUS_CANCELLED,
+    STATUS_FAILED,
+    STATUS_SUCCESS,
+)
+from .kernels import constraint_kernel
 
 
 @dataclass(frozen=True)
@@ -47,7 +57,8 @@ class JointReaction:
 
 
 def generalized_reactions(assembly, q, lam):
-    """Generalized reaction ``-G_e^T lambda_e`` of every joint on its 6 local coordinates.
+    """Generalized reaction ``-G_e^T lambda_e`` of every joint on its 6 local coordinates (numpy; the
+    compiled path hands ``SimulationResult`` its own kernel, ``compiled.compiled_reactions``).
 
     Parameters
     ----------
@@ -57,14 +68,6 @@ def generalized_reactions(assembly, q, lam):
     -------
     (N, J, 6) array
     """
-    try:
-        from .compiled import compiled_reactions
-    except ImportError:
-        compiled_reactions = None
-    if compiled_reactions is not None:
-        return compiled_reactions(assembly, q, lam)
-    from .kernels import constraint_kernel
-
     N = q.shape[0]
     out = np.zeros((N, assembly.c_type.shape[0], 6))
     for k in range(N):
@@ -77,9 +80,10 @@ def generalized_reactions(assembly, q, lam):
     return out
 
 
-def joint_reactions(assembly, q, lam) -> dict:
-    """``{joint name: JointReaction}`` from coordinates and multipliers (see module docstring)."""
-    gen = generalized_reactions(assembly, q, lam)
+def joint_reactions(assembly, q, lam, kernel=None) -> dict:
+    """``{joint name: JointReaction}`` from coordinates and multipliers (see module docstring);
+    ``kernel`` replaces ``generalized_reactions`` (same arguments and result)."""
+    gen = (kernel or generalized_reactions)(assembly, q, lam)
     n = assembly.n
     qpad = np.concatenate([q, np.zeros((q.shape[0], 1))], axis=1)
     out = {}
@@ -117,7 +121,8 @@ class SimulationResult:
     generalized-alpha acceleration-like variable); lam : (N, m) multipliers;
     status : 'success' | 'failed' | 'cancelled'; message : str (for 'failed' it names the
     time and the reason); stats : SolverStatistics; path : 'numpy' | 'compiled' (which
-    implementation ran) and path_note (why).
+    implementation ran) and path_note (why); reaction_kernel : the ``generalized_reactions`` to use
+    (None: the numpy one).
     """
 
     t: np.ndarray
@@ -131,6 +136,7 @@ class SimulationResult:
     path: str = ""
     path_note: str = ""
     assembly: object = field(default=None, repr=False)
+    reaction_kernel: object = field(default=None, repr=False)
     _reactions: dict | None = field(default=None, repr=False)
 
     @property
@@ -141,7 +147,7 @@ class SimulationResult:
     def reactions(self) -> dict:
         """``{joint name: JointReaction}``, computed on first access."""
         if self._reactions is None:
-            self._reactions = joint_reactions(self.assembly, self.q, self.lam)
+            self._reactions = joint_reactions(self.assembly, self.q, self.lam, self.reaction_kernel)
         return self._reactions
 
     def select(self, rows) -> SimulationResult:
@@ -150,6 +156,7 @@ class SimulationResult:
         return SimulationResult(
             t=self.t[rows], q=self.q[rows], v=self.v[rows], a=self.a[rows], lam=self.lam[rows], status=self.status,
             message=self.message, stats=self.stats, path=self.path, path_note=self.path_note, assembly=self.assembly,
+            reaction_kernel=self.reaction_kernel,
         )
 
     def reaction(self, joint: str) -> JointReaction:
@@ -194,3 +201,29 @@ class SimulationResult:
             "path": self.path,
             "path_note": self.path_note,
         }
+
+
+def failed_at_start(assembly, t0, reason, path, note):
+    """The result of a run whose initial state could not be computed: one row, ``status='failed'``."""
+    n, m = assembly.n, assembly.m
+    row = np.full((1, n), np.nan)
+    return SimulationResult(
+        t=np.array([t0]), q=assembly.q0[None, :].copy(), v=assembly.v0[None, :].copy(), a=row,
+        lam=np.full((1, m), np.nan), status=STATUS_FAILED, message=f"failed at t = {t0:.9g} s: {reason}",
+        path=path, path_note=note, assembly=assembly,
+    )
+
+
+def compiled_result(assembly, arrays, code, steps_done, t_fail, stats, note, cancelled_at=None, reaction_kernel=None):
+    """The result of a compiled run: ``arrays = (t, q, v, a, lam)``, ``code`` a ``constants.CODE_*``."""
+    t, q, v, a, lam = arrays
+    if cancelled_at is not None:
+        status, message = STATUS_CANCELLED, f"cancelled by the progress callback at t = {cancelled_at:.9g} s"
+    elif code == CODE_SUCCESS:
+        status, message = STATUS_SUCCESS, f"reached t_end = {t[-1]:.9g} s in {steps_done} steps"
+    else:
+        status, message = STATUS_FAILED, f"failed at t = {t_fail:.9g} s: {CODE_MESSAGES[code]}"
+    return SimulationResult(
+        t=t, q=q, v=v, a=a, lam=lam, status=status, message=message, stats=stats,
+        path=PATH_COMPILED, path_note=note, assembly=assembly, reaction_kernel=reaction_kernel,
+    )

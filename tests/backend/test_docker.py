@@ -72,4 +72,4 @@ def test_package_builds_from_the_repository(tmp_path):
     assert out.returncode == 0, out.stderr
     names = zipfile.ZipFile(next(tmp_path.glob("cranksim-*.whl"))).namelist()
     assert "backend/main.py" in names and "backend/jobs/worker.py" in names
-    assert "engines/data/default_gas_pressure.csv" in names
+    assert "engines/gas/data/default_gas_pressure.csv" in names

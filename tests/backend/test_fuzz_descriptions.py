@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from backend.main import create_app
-from engines.description import to_dict
+from engines.description.cranktrain import to_dict
 from engines.presets import PRESETS, preset
 from tests.backend.conftest import make_settings
 

@@ -4,7 +4,7 @@ from dataclasses import MISSING, fields
 
 import pytest
 
-import engines.description as description
+import engines.description.cranktrain as description
 from backend.core.errors import loc_path
 from backend.jobs.limits import check_steps, estimate_steps
 from backend.schemas.description import MIRRORS

@@ -8,7 +8,7 @@ import httpx
 import pytest
 
 from backend.jobs.testing import NAME as SLEEP
-from engines.description import to_dict
+from engines.description.cranktrain import to_dict
 from engines.presets import preset
 from tests.backend.conftest import FINAL, pid_alive, wait_gone
 from tests.backend.server import Server

@@ -4,7 +4,7 @@ from backend.core.errors import ApiError
 from backend.schemas.description import CranktrainIn
 from backend.schemas.errors import responses
 from backend.schemas.info import PresetPublic
-from engines.description import to_dict
+from engines.description.cranktrain import to_dict
 from engines.presets import describe_presets, preset
 
 router = APIRouter(prefix="/presets", tags=["presets"])

@@ -1,12 +1,12 @@
 from fastapi import APIRouter
 
 from backend.core.errors import spec_error
-from backend.derived import derived_quantities
 from backend.schemas.description import CranktrainIn
 from backend.schemas.errors import responses
 from backend.schemas.info import ValidatePublic
-from engines.description import from_dict, to_dict
-from engines.errors import SpecError
+from engines.derived import derived_quantities
+from engines.description.cranktrain import from_dict, to_dict
+from engines.description.errors import SpecError
 
 router = APIRouter(tags=["validate"])
 

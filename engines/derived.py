@@ -1,0 +1,94 @@
+"""Quantities derived from a description for ``POST /api/validate``.
+
+Always: rod ratio, displacement, stroke, oscillating mass, mean gas moment (per cylinder and
+total, :func:`engines.gas.pressure.mean_gas_moment_nm`) and the load moment at the nominal speed. When
+their engine modules exist: the critical initial speed (``engines.rigid_shaft.analytic`` /
+``engines.rigid_shaft.energy``: the balanced-load rigid shaft), the Frahme inertias of the equivalent chain
+(flywheel lumped on crank 1 unless it has its own section) and its natural frequencies
+(``engines.torsion.chain``). An optional quantity that cannot be
+computed is left out, never reported as NaN.
+"""
+
+import logging
+import math
+
+import numpy as np
+
+from engines.description.cranktrain import Cranktrain
+from engines.gas.pressure import mean_gas_moment_nm
+
+log = logging.getLogger("cranksim.api")
+
+FRAHME = "frahme"  # Inertia model of engines.torsion.chain for the reported Frahme inertias.
+CRITICAL_GRID_STEP_DEG = 0.5  # Reported step the analytic model's fine grid is derived from.
+
+
+def load_moment_nm(spec: Cranktrain, mean_total_nm: float) -> float:
+    """The load moment at the nominal speed for each load kind of the description."""
+    load = spec.load
+    if load.kind == "mean_gas":
+        return mean_total_nm
+    if load.kind == "constant":
+        return float(load.moment_nm)
+    if load.kind == "damping":
+        return float(load.coefficient_nms_per_rad) * spec.omega_rad_s
+    return 0.0
+
+
+def _finite_list(values) -> list[float] | None:
+    arr = np.asarray(values, dtype=float).reshape(-1)
+    return arr.tolist() if np.all(np.isfinite(arr)) else None
+
+
+def critical_speed_rpm(spec: Cranktrain) -> float | None:
+    """The critical initial speed (eqs. 62-63) of the rigid shaft with the balanced load, if the
+    analytic engine is present: the lowest speed at which the engine passes compression."""
+    try:
+        from engines.rigid_shaft.analytic import fine_points
+        from engines.rigid_shaft.energy import BalancedShaft, shaft_grid
+    except ImportError:
+        return None
+    try:
+        points, _ = fine_points(spec, CRITICAL_GRID_STEP_DEG)
+        omega = BalancedShaft(shaft_grid(spec, 0.0, points)).critical.omega_rad_s
+    except Exception:  # an optional quantity must not fail the validation
+        log.debug("critical speed failed", exc_info=True)
+        return None
+    rpm = float(omega) * 30.0 / math.pi
+    return rpm if math.isfinite(rpm) else None
+
+
+def torsion_quantities(spec: Cranktrain) -> dict:
+    """Frahme inertias of the equivalent torsional chain and its natural frequencies."""
+    try:
+        from engines.torsion.chain import equivalent_model, modes
+    except ImportError:
+        return {}
+    try:
+        model = equivalent_model(spec, FRAHME)
+        out = {"frahme_inertias_kgm2": _finite_list(model.inertia_kgm2),
+               "natural_frequencies_hz": _finite_list(modes(model).natural_frequencies_hz)}
+    except Exception:  # an optional quantity must not fail the validation
+        log.debug("torsion quantities failed", exc_info=True)
+        return {}
+    return {k: v for k, v in out.items() if v is not None}
+
+
+def derived_quantities(spec: Cranktrain) -> dict:
+    """The derived quantities of ``spec``; SpecError if the gas data cannot be used."""
+    g = spec.geometry
+    per_cylinder = [float(v) for v in mean_gas_moment_nm(spec)]
+    total = float(sum(per_cylinder))
+    out = {
+        "rod_ratio": g.rod_ratio,
+        "displacement_m3": spec.displacement_m3,
+        "stroke_m": g.stroke_m,
+        "oscillating_mass_kg": spec.oscillating_mass_kg,
+        "mean_gas_moment_nm": {"per_cylinder": per_cylinder, "total": total},
+        "load_moment_nm": load_moment_nm(spec, total),
+    }
+    critical = critical_speed_rpm(spec)
+    if critical is not None:
+        out["critical_speed_rpm"] = critical
+    out.update(torsion_quantities(spec))
+    return out

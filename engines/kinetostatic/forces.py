@@ -1,0 +1,156 @@
+"""Forces in each slider-crank for a given crank speed history (thesis 2.2.2, eqs. 10-14, 64-66).
+
+Shared by the kinetostatic model (constant speed, no angular acceleration) and the analytical
+dynamics (speed and acceleration from the energy method). Arrays have shape
+``(n_cylinders, n_angles)``.
+
+Frame: y vertical (the axis of a cylinder with ``bank_deg = 0``, pointing away from the crank),
+x horizontal, positive towards where a crank pin moves just after its vertical position. A
+cylinder's bank angle and a crank pin's angle are measured from y in the direction of rotation,
+so the pin of cylinder k points at ``psi = theta_k + bank_k`` with crank angle
+``theta_k = shaft angle - tdc_deg_k``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engines.description.cranktrain import Cranktrain
+from engines.kinetostatic.kinematics import SliderCrankState, slider_crank
+
+
+@dataclass(frozen=True)
+class CylinderForces:
+    """Per-cylinder kinematics and forces; every field has shape (n_cylinders, n_angles).
+
+    Forces along the cylinder axis are positive towards the crank (the gas pushes the piston
+    down); moments on the crank are positive in the direction of rotation. The free force of a
+    cylinder is the sum of its inertia forces, in the engine frame.
+    """
+
+    crank_angle_rad: np.ndarray
+    piston_travel_m: np.ndarray
+    piston_velocity_m_s: np.ndarray
+    piston_acceleration_m_s2: np.ndarray
+    gas_force_n: np.ndarray
+    piston_force_n: np.ndarray
+    rod_force_n: np.ndarray
+    side_force_n: np.ndarray
+    tangential_force_n: np.ndarray
+    radial_force_n: np.ndarray
+    gas_moment_nm: np.ndarray
+    mass_moment_nm: np.ndarray
+    crank_moment_nm: np.ndarray
+    free_force_vertical_n: np.ndarray
+    free_force_horizontal_n: np.ndarray
+
+    def per_cylinder(self, k: int) -> dict[str, np.ndarray]:
+        """The arrays of cylinder ``k`` by name (the result contract's ``series.cylinders[k]``)."""
+        return {name: getattr(self, name)[k] for name in self.__dataclass_fields__ if name != "crank_angle_rad"}
+
+
+def crank_angles_rad(spec: Cranktrain, shaft_deg: np.ndarray) -> np.ndarray:
+    """Crank angle of every cylinder from its own axis, shape (n_cylinders, n_angles)."""
+    tdc = np.array([c.tdc_deg for c in spec.cylinders])[:, None]
+    return np.deg2rad(np.asarray(shaft_deg, dtype=float)[None, :] - tdc)
+
+
+def _kinematics_by_tdc(spec: Cranktrain, theta: np.ndarray, g) -> SliderCrankState:
+    """Slider-crank kinematics of every cylinder, evaluated once per distinct TDC angle (cylinders
+    sharing a crank throw angle share their kinematics, e.g. pairs in an inline four)."""
+    tdc = [c.tdc_deg for c in spec.cylinders]
+    distinct = sorted(set(tdc))
+    if len(distinct) == len(tdc):
+        return slider_crank(theta, g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
+    rows = [tdc.index(t) for t in distinct]
+    which = np.array([distinct.index(t) for t in tdc])
+    kin = slider_crank(theta[rows], g.crank_radius_m, g.rod_length_m, g.pin_offset_m)
+    return SliderCrankState(**{name: getattr(kin, name)[which] for name in SliderCrankState.__dataclass_fields__})
+
+
+def cylinder_forces(
+    spec: Cranktrain,
+    shaft_deg: np.ndarray,
+    omega_rad_s: np.ndarray | float,
+    alpha_rad_s2: np.ndarray | float,
+    gas_force_n: np.ndarray,
+) -> CylinderForces:
+    """Kinematics and forces of every cylinder.
+
+    Parameters
+    ----------
+    spec : the cranktrain
+    shaft_deg : shaft angles, shape (n,)
+    omega_rad_s, alpha_rad_s2 : crank speed and angular acceleration at those angles, scalars or shape (n,)
+    gas_force_n : gas force on each piston towards the crank, shape (n_cylinders, n)
+    """
+    g = spec.geometry
+    theta = crank_angles_rad(spec, shaft_deg)
+    kin = _kinematics_by_tdc(spec, theta, g)
+    omega = np.asarray(omega_rad_s, dtype=float)
+    alpha = np.asarray(alpha_rad_s2, dtype=float)
+    m_osc, m_rot, r = spec.oscillating_mass_kg, spec.rotating_mass_kg, g.crank_radius_m
+
+    accel = kin.ddu * omega**2 + kin.du * alpha
+    piston_force = gas_force_n - m_osc * accel
+    rod_force = piston_force / kin.cos_beta
+    cos_theta, sin_theta = kin.cos_theta, kin.sin_theta
+
+    bank = np.deg2rad([c.bank_deg for c in spec.cylinders])[:, None]
+    axis_x, axis_y = np.sin(bank), np.cos(bank)
+    pin_x = sin_theta * axis_y + cos_theta * axis_x  # sin(theta + bank)
+    pin_y = cos_theta * axis_y - sin_theta * axis_x  # cos(theta + bank)
+    centrifugal = m_rot * r * omega**2
+    tangential_inertia = m_rot * r * alpha
+    axial_inertia = m_osc * accel
+    return CylinderForces(
+        crank_angle_rad=theta,
+        piston_travel_m=kin.u,
+        piston_velocity_m_s=kin.du * omega,
+        piston_acceleration_m_s2=accel,
+        gas_force_n=gas_force_n,
+        piston_force_n=piston_force,
+        rod_force_n=rod_force,
+        side_force_n=piston_force * kin.sin_beta / kin.cos_beta,
+        tangential_force_n=piston_force * kin.du / r,
+        radial_force_n=rod_force * (kin.cos_beta * cos_theta - kin.sin_beta * sin_theta),
+        gas_moment_nm=gas_force_n * kin.du,
+        mass_moment_nm=-axial_inertia * kin.du,
+        crank_moment_nm=piston_force * kin.du,
+        free_force_vertical_n=axial_inertia * axis_y + centrifugal * pin_y + tangential_inertia * pin_x,
+        free_force_horizontal_n=axial_inertia * axis_x + centrifugal * pin_x - tangential_inertia * pin_y,
+    )
+
+
+def free_moments_nm(spec: Cranktrain, forces: CylinderForces) -> tuple[np.ndarray, np.ndarray]:
+    """Free moments from the cylinders' axial positions z (origin at z = 0, on the flywheel side).
+
+    Returns ``(about_transverse, about_vertical)``: sum of z times the vertical free force
+    (pitching) and sum of z times the horizontal free force (yawing), each shape (n,).
+    """
+    z = np.array([c.axial_position_m for c in spec.cylinders])[:, None]
+    return (z * forces.free_force_vertical_n).sum(axis=0), (z * forces.free_force_horizontal_n).sum(axis=0)
+
+
+def order_amplitudes(signal: np.ndarray, cycle_deg: float, orders: tuple[int, ...]) -> dict[int, float]:
+    """Amplitudes of crankshaft orders (per revolution) of a signal sampled uniformly over one cycle."""
+    spectrum = np.fft.rfft(signal) / signal.size
+    revolutions = int(round(cycle_deg / 360.0))
+    out = {}
+    for k in orders:
+        j = k * revolutions
+        out[k] = float(2.0 * abs(spectrum[j])) if j < spectrum.size else 0.0
+    return out
+
+
+def total_series(spec: Cranktrain, forces: CylinderForces) -> dict[str, np.ndarray]:
+    """The engine totals of the result contract: free forces, torque, gas torque and free moments."""
+    transverse, vertical_axis = free_moments_nm(spec, forces)
+    return {
+        "free_force_vertical_n": forces.free_force_vertical_n.sum(axis=0),
+        "free_force_horizontal_n": forces.free_force_horizontal_n.sum(axis=0),
+        "torque_nm": forces.crank_moment_nm.sum(axis=0),
+        "gas_torque_nm": forces.gas_moment_nm.sum(axis=0),
+        "free_moment_transverse_nm": transverse,
+        "free_moment_vertical_nm": vertical_axis,
+    }

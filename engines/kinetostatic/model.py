@@ -1,0 +1,75 @@
+"""The kinetostatic model (thesis 2.2): constant crank speed, vectorised over the shaft angle.
+
+Every cylinder's piston kinematics, gas and mass forces and crank moments on a uniform grid
+over one working cycle (720 deg four-stroke, 360 deg two-stroke); the totals: free forces,
+engine torque, free moments and the free forces per crankshaft order.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engines.core.results import ModelResult
+from engines.core.signals import free_force_scalars, torque_scalars
+from engines.description import checks
+from engines.description.cranktrain import Cranktrain
+from engines.description.errors import SpecError
+from engines.gas.pressure import gas_force_n
+from engines.kinetostatic.forces import cylinder_forces, total_series
+
+
+@dataclass(frozen=True)
+class KinetostaticOptions:
+    """Options of the kinetostatic model.
+
+    step_deg : shaft-angle step of the grid; must divide the cycle (default 0.5 deg)
+    """
+
+    step_deg: float = 0.5
+
+    def __post_init__(self):
+        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
+
+
+def shaft_grid_deg(spec: Cranktrain, step_deg: float) -> np.ndarray:
+    """Uniform shaft angles over one cycle, ``[0, cycle)``; SpecError if the step does not divide it."""
+    count = spec.cycle_deg / step_deg
+    if abs(count - round(count)) > 1e-9 * count:
+        raise SpecError("options.step_deg", f"must divide the {spec.cycle_deg:g} deg cycle, got {step_deg:g}")
+    return np.arange(int(round(count))) * step_deg
+
+
+def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = None, progress=None) -> ModelResult:
+    """Run the kinetostatic model; returns a :class:`~engines.core.results.ModelResult`."""
+    options = options or KinetostaticOptions()
+    shaft_deg = shaft_grid_deg(spec, options.step_deg)
+    omega = spec.omega_rad_s
+    forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg))
+    series = {"shaft_deg": shaft_deg, **total_series(spec, forces)}
+    scalars = {
+        "speed_rpm": spec.speed_rpm,
+        "omega_rad_s": omega,
+        "rod_ratio": spec.geometry.rod_ratio,
+        "displacement_m3": spec.displacement_m3,
+        **torque_scalars(series["torque_nm"]),
+        "gas_torque_mean_nm": float(series["gas_torque_nm"].mean()),
+        "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
+        **free_force_scalars(series, spec.cycle_deg),
+    }
+    return ModelResult(
+        model="kinetostatic",
+        spec=spec,
+        scalars=scalars,
+        series=series,
+        cylinders=[forces.per_cylinder(k) for k in range(spec.n_cylinders)],
+    )
+
+
+def crank_moments_nm(spec: Cranktrain, shaft_deg: np.ndarray, speed_rpm: float | None = None) -> np.ndarray:
+    """Kinetostatic moment on every crank at constant speed, shape (n_cylinders, n): the excitation of
+    the torsional model."""
+    speed = spec.speed_rpm if speed_rpm is None else speed_rpm
+    omega = speed * np.pi / 30.0
+    forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg, speed))
+    return forces.crank_moment_nm
+

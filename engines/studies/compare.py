@@ -1,0 +1,117 @@
+"""The four models side by side on one shaft-angle grid, with the thesis' Table-14 metric.
+
+For each quantity the metric is the largest difference between the MBS and a reference model
+relative to the MBS amplitude (half peak-to-peak), with the shaft angle where it occurs and both
+values there (thesis 6, Table 14). References: the kinetostatic model for the angular velocity,
+the free forces and the torque; the equivalent torsional model in the frequency domain for the
+section moments (the kinetostatic model has no shaft torsion).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engines.core.results import ModelResult, failed
+from engines.cranktrain_mbs.model import MbsOptions, run_mbs
+from engines.description import checks
+from engines.description.constants import STATIC_MOMENTS
+from engines.description.cranktrain import Cranktrain
+from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic
+from engines.rigid_shaft.analytic import AnalyticOptions, run_analytic
+from engines.torsion.response import FrequencyOptions, run_frequency
+
+COMPARED = (  # (quantity, reference model) pairs of the Table-14 metric
+    ("omega_rad_s", "kinetostatic"),
+    ("free_force_vertical_n", "kinetostatic"),
+    ("free_force_horizontal_n", "kinetostatic"),
+    ("torque_nm", "kinetostatic"),
+    ("section_moment_nm", "frequency"),
+)
+CURVES = ("omega_rad_s", "free_force_vertical_n", "free_force_horizontal_n", "torque_nm", "section_moment_nm")
+NEGLIGIBLE_AMPLITUDE = 1e-9  # An MBS amplitude below this (in its unit) makes a relative metric meaningless.
+
+
+@dataclass(frozen=True)
+class CompareOptions:
+    """Options of the side-by-side run: the MBS settings, and the frequency model's."""
+
+    steps_per_rev: int = 400
+    settle_cycles: int = 2
+    rho_inf: float = 0.9
+    harmonics: int = 50
+    frahme: bool = True
+    static_moments: str = "include"
+
+    def __post_init__(self):
+        MbsOptions(steps_per_rev=self.steps_per_rev, settle_cycles=self.settle_cycles, rho_inf=self.rho_inf)
+        checks.boolean("frahme", self.frahme)
+        checks.choice("static_moments", self.static_moments, STATIC_MOMENTS)
+        checks.integer("harmonics", self.harmonics, 1, 360)
+
+
+def largest_difference(mbs: np.ndarray, reference: np.ndarray, shaft_deg: np.ndarray) -> dict:
+    """Table-14 metric of one curve: max |mbs - reference| relative to the MBS amplitude."""
+    difference = np.abs(mbs - reference)
+    at = int(np.argmax(difference))
+    amplitude = 0.5 * float(np.ptp(mbs))
+    relative = float(difference[at] / amplitude) if amplitude > NEGLIGIBLE_AMPLITUDE else None
+    return {"relative_difference": relative, "angle_deg": float(shaft_deg[at]), "mbs_value": float(mbs[at]),
+            "reference_value": float(reference[at]), "mbs_amplitude": amplitude}
+
+
+def _curves(result: ModelResult, omega_rad_s: float | None = None) -> dict:
+    curves = {name: result.series[name] for name in CURVES if name in result.series}
+    if "omega_rad_s" not in curves and omega_rad_s is not None:
+        curves["omega_rad_s"] = np.full(len(result.series["shaft_deg"]), omega_rad_s)
+    return curves
+
+
+def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progress=None) -> ModelResult:
+    """Kinetostatic, analytic, MBS and frequency models on one grid, and the MBS differences."""
+    options = options or CompareOptions()
+    step_deg = 360.0 / options.steps_per_rev
+    report = progress or (lambda fraction, message: True)
+    report(0.0, "kinetostatic, analytic, frequency")
+    results = {
+        "kinetostatic": run_kinetostatic(spec, KinetostaticOptions(step_deg=step_deg)),
+        "analytic": run_analytic(spec, AnalyticOptions(step_deg=step_deg)),
+    }
+    warnings = []
+    if spec.n_cylinders > 1:
+        results["frequency"] = run_frequency(spec, FrequencyOptions(
+            harmonics=options.harmonics, frahme=options.frahme, static_moments=options.static_moments,
+            step_deg=step_deg))
+
+    def mbs_progress(fraction, message):
+        return report(0.05 + 0.95 * fraction, "mbs")
+
+    results["mbs"] = run_mbs(spec, MbsOptions(steps_per_rev=options.steps_per_rev, settle_cycles=options.settle_cycles,
+                                              rho_inf=options.rho_inf), progress=mbs_progress)
+    if results["mbs"].status == "cancelled":
+        return ModelResult(model="compare", spec=spec, status="cancelled", message="cancelled")
+    if not results["mbs"].ok:
+        return failed("compare", spec, f"mbs: {results['mbs'].message}")
+    for name, result in list(results.items()):
+        if not result.ok:
+            warnings.append(f"{name} failed: {result.message}")
+            del results[name]
+
+    grid = results["mbs"].series["shaft_deg"]
+    curves = {name: _curves(result, spec.omega_rad_s if name == "kinetostatic" else None)
+              for name, result in results.items()}
+    differences = []
+    for quantity, reference in COMPARED:
+        if reference not in curves or quantity not in curves[reference] or quantity not in curves["mbs"]:
+            continue
+        mbs, ref = curves["mbs"][quantity], curves[reference][quantity]
+        if quantity == "section_moment_nm":
+            for k, (m, r) in enumerate(zip(mbs, ref, strict=True), start=1):
+                differences.append({"quantity": f"section_moment_nm[{k}]", "reference": reference,
+                                    **largest_difference(np.asarray(m), np.asarray(r), grid)})
+        else:
+            differences.append({"quantity": quantity, "reference": reference,
+                                **largest_difference(np.asarray(mbs), np.asarray(ref), grid)})
+    scalars = {"differences": differences, **{name: result.scalars for name, result in results.items()}}
+    series = {"shaft_deg": grid, "models": curves}
+    report(1.0, "done")
+    return ModelResult(model="compare", spec=spec, scalars=scalars, series=series, warnings=warnings)

@@ -1,0 +1,164 @@
+"""Executors of a sweep: a local process pool, a Dask cluster, or this process — one interface.
+
+Each offers ``submit(fn, arg)``, ``wait(futures, timeout) -> (done, pending)``, ``result(future)``
+(raising :class:`WorkerDied` when the process running the point died), ``cancel``, ``restart`` (after a
+worker died) and ``close``, so :func:`engines.studies.sweep.run_sweep` has one code path for all of them.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+
+from engines.description.errors import SpecError
+
+DASK_ENV = "CRANKSIM_DASK_SCHEDULER"  # Address of a Dask scheduler; set -> the sweep runs on that cluster.
+WORKERS_ENV = "CRANKSIM_SWEEP_WORKERS"  # Default number of local worker processes.
+
+
+class WorkerDied(RuntimeError):
+    """The process running a point died (or the pool broke) before the point finished."""
+
+
+class SerialExecutor:
+    """Runs every point in this process when it is submitted (no parallelism; for tests and daemons)."""
+
+    name = "serial"
+    workers = 1
+
+    def submit(self, fn, arg):
+        future = cf.Future()
+        try:
+            future.set_result(fn(arg))
+        except BaseException as err:  # noqa: BLE001
+            future.set_exception(err)
+        return future
+
+    def wait(self, futures, timeout):
+        return set(futures), set()
+
+    def result(self, future):
+        return future.result()
+
+    def cancel(self, future) -> bool:
+        return future.cancel()
+
+    def restart(self):
+        pass
+
+    def close(self, cancel: bool = False):
+        pass
+
+
+class PoolExecutor:
+    """A local ``ProcessPoolExecutor`` (spawn context) that can be recreated after a worker died."""
+
+    name = "process"
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self._context = multiprocessing.get_context("spawn")
+        self._pool = cf.ProcessPoolExecutor(max_workers=workers, mp_context=self._context)
+
+    def submit(self, fn, arg):
+        return self._pool.submit(fn, arg)
+
+    def wait(self, futures, timeout):
+        done, pending = cf.wait(futures, timeout=timeout, return_when=cf.FIRST_COMPLETED)
+        return done, pending
+
+    def result(self, future):
+        try:
+            return future.result()
+        except cf.process.BrokenProcessPool as err:
+            raise WorkerDied(f"the worker process died ({err})") from None
+
+    def cancel(self, future) -> bool:
+        return future.cancel()
+
+    def restart(self):
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context)
+
+    def close(self, cancel: bool = False):
+        self._pool.shutdown(wait=not cancel, cancel_futures=cancel)
+
+
+class DaskExecutor:
+    """A ``dask.distributed`` client: the same calls as :class:`PoolExecutor`, the points run on the cluster."""
+
+    name = "dask"
+
+    def __init__(self, address: str):
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise SpecError("executor", f"{DASK_ENV} is set but dask.distributed is not installed"
+                                        " (pip install 'cranksim[dask]')") from None
+        self.address = address
+        self._client = Client(address, set_as_default=False)
+        self.workers = max(1, sum(w.get("nthreads", 1) for w in self._client.scheduler_info()["workers"].values()))
+
+    def submit(self, fn, arg):
+        return self._client.submit(fn, arg, pure=False)
+
+    def wait(self, futures, timeout):
+        from dask.distributed import wait
+        from distributed.utils import TimeoutError as DaskTimeout
+
+        try:
+            with self._client.as_current():
+                done, pending = wait(list(futures), timeout=timeout, return_when="FIRST_COMPLETED")
+        except (DaskTimeout, TimeoutError):
+            return set(), set(futures)
+        return set(done), set(pending)
+
+    def result(self, future):
+        from distributed import KilledWorker
+
+        try:
+            return future.result()
+        except KilledWorker as err:
+            raise WorkerDied(f"the Dask worker died running this point ({err})") from None
+
+    def cancel(self, future) -> bool:
+        future.cancel()
+        return True
+
+    def restart(self):
+        pass  # the scheduler reschedules lost tasks itself
+
+    def close(self, cancel: bool = False):
+        self._client.close()
+
+
+def default_workers() -> int:
+    """Local worker processes: CRANKSIM_SWEEP_WORKERS, else the core count."""
+    text = os.environ.get(WORKERS_ENV, "").strip()
+    if text:
+        try:
+            value = int(text)
+        except ValueError:
+            raise SpecError(WORKERS_ENV, f"must be a positive integer, got {text!r}") from None
+        if value < 1:
+            raise SpecError(WORKERS_ENV, f"must be a positive integer, got {text!r}")
+        return value
+    return os.cpu_count() or 1
+
+
+def make_executor(options, n_points: int) -> tuple[object, list[str]]:
+    """The executor the options ask for, and warnings about a fallback."""
+    address = os.environ.get(DASK_ENV, "").strip()
+    kind = options.executor
+    if kind == "dask" and not address:
+        raise SpecError("options.executor", f"'dask' needs the scheduler address in {DASK_ENV}")
+    if kind == "dask" or (kind == "auto" and address):
+        return DaskExecutor(address), []
+    if kind == "serial":
+        return SerialExecutor(), []
+    workers = min(options.workers or default_workers(), max(1, n_points))
+    if multiprocessing.current_process().daemon:
+        return SerialExecutor(), ["running the points one after another in this process: a daemonic process"
+                                  " cannot start worker processes"]
+    return PoolExecutor(workers), []

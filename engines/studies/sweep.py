@@ -1,0 +1,502 @@
+"""Parameter sweeps: one model over many variants of a base description, on a process pool or a Dask cluster.
+
+A sweep is a base description, the parameters to vary (JSON paths of the description such as
+``flywheel.inertia_kgm2``, ``speed_rpm``, ``crankshaft.stiffness_nm_per_rad``, ``cylinders[1].firing_deg``)
+with their values, a model with its options and the metrics collected per point.
+
+Values of a parameter: a list, ``{"from", "to", "step"}`` (both ends included) or ``{"start", "stop",
+"num"}`` (evenly spaced, like ``numpy.linspace``). The points are the full grid of all parameters, the
+first parameter varying slowest; or an explicit ``points`` list of ``{path: value}`` objects.
+
+Metrics (:data:`METRICS`): ``cyclic_irregularity``, ``free_force_amplitude``, ``torque_amplitude``,
+``section_moment_amplitudes``, ``differences`` (the Table-14 metric, model ``compare``), or the name of
+any scalar of the model's result (a dotted path reaches into nested scalars, e.g. ``mbs.steps``).
+
+Execution (the contract):
+
+1. Points whose description is invalid fail at once (``SpecError`` message); the others are submitted to
+   the executor, at most ``2 x workers`` at a time.
+2. Executor (:mod:`engines.studies.executors`): ``DaskExecutor`` when ``CRANKSIM_DASK_SCHEDULER`` names a scheduler (``tcp://host:port``),
+   else a local ``PoolExecutor`` (``ProcessPoolExecutor``, spawn context, ``workers`` processes, default
+   ``CRANKSIM_SWEEP_WORKERS`` or the core count); ``executor="serial"`` runs in this process. All three
+   offer the same ``submit`` / ``wait`` / ``restart`` / ``close``, so there is one code path.
+3. A point whose model fails or raises is a row with ``status="failed"`` and the message; the sweep goes on.
+4. A worker that dies (``BrokenProcessPool``): the pool is recreated and every point that was in flight is
+   run again, one at a time; a point that kills its worker again fails with a message saying so.
+5. Progress is reported after every finished point; a progress callback returning False cancels: pending
+   points are not started and are reported with ``status="cancelled"``; the result's status is cancelled.
+
+Result (:class:`~engines.core.results.ModelResult` with ``model="sweep"``): ``scalars["rows"]``, one object per
+point with the parameter paths as keys, the metric columns, ``status`` and ``message``; ``scalars`` also
+``columns``, ``parameters``, ``points``, ``succeeded``, ``failed``, ``cancelled``, ``executor``, ``wall_s``;
+``series`` holds ``point`` and every column that is numeric and finite at every point (for plots); the CSV
+export (:func:`backend.export.result_csv`) writes the whole rows table.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import math
+import re
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from itertools import product
+
+import numpy as np
+
+from engines.core.results import ModelResult
+from engines.description.cranktrain import Cranktrain, from_dict, to_dict
+from engines.description.errors import SpecError
+from engines.studies.executors import WorkerDied, make_executor
+
+MAX_POINTS = 20000  # Most points one sweep runs.
+IN_FLIGHT_PER_WORKER = 2  # Points submitted ahead per worker (keeps cancellation and crash recovery cheap).
+WAIT_TICK_S = 0.5  # How often the loop wakes up to ask the progress callback while points run.
+EXECUTORS = ("auto", "process", "dask", "serial")  # Legal values of the option ``executor``.
+METRICS = (  # Built-in metrics; any other name is looked up among the model's scalars.
+    "cyclic_irregularity",
+    "free_force_amplitude",
+    "torque_amplitude",
+    "section_moment_amplitudes",
+    "differences",
+)
+ROW_STATUSES = ("succeeded", "failed", "cancelled")  # Status of one point.
+_PATH_PART = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
+
+
+# ---------------------------------------------------------------------------------------------- values, paths
+
+
+def expand_values(path: str, values) -> list:
+    """The values of one parameter: a list, ``{"from", "to", "step"}`` or ``{"start", "stop", "num"}``."""
+    where = f"options.parameters.{path}"
+    if isinstance(values, list | tuple):
+        if not values:
+            raise SpecError(where, "must hold at least one value")
+        return list(values)
+    if isinstance(values, dict):
+        keys = set(values)
+        if keys == {"from", "to", "step"}:
+            lo, hi, step = (_finite(f"{where}.{k}", values[k]) for k in ("from", "to", "step"))
+            if step <= 0 or hi < lo:
+                raise SpecError(where, f"needs step > 0 and to >= from, got from={lo:g} to={hi:g} step={step:g}")
+            count = int(math.floor((hi - lo) / step * (1 + 1e-12) + 1e-9)) + 1
+            if count > MAX_POINTS:
+                raise SpecError(where, f"gives {count} values, more than {MAX_POINTS}")
+            return [_tidy(lo + k * step) for k in range(count)]
+        if keys == {"start", "stop", "num"}:
+            lo, hi = _finite(f"{where}.start", values["start"]), _finite(f"{where}.stop", values["stop"])
+            num = values["num"]
+            if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_POINTS:
+                raise SpecError(f"{where}.num", f"must be an integer in [1, {MAX_POINTS}], got {num!r}")
+            return [_tidy(float(v)) for v in np.linspace(lo, hi, num)]
+    raise SpecError(where, 'must be a list, {"from", "to", "step"} or {"start", "stop", "num"}')
+
+
+def _finite(where: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise SpecError(where, f"must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _tidy(value: float) -> float:
+    """Round away the last-bit noise of ``lo + k * step`` (0.30000000000000004 -> 0.3)."""
+    return float(f"{value:.12g}")
+
+
+def _split_path(path: str) -> list:
+    if not isinstance(path, str) or not path:
+        raise SpecError("options.parameters", f"a parameter path must be a non-empty string, got {path!r}")
+    keys: list = []
+    for part in path.split("."):
+        match = _PATH_PART.match(part)
+        if not match:
+            raise SpecError(f"options.parameters.{path}", "is not a JSON path like 'flywheel.inertia_kgm2'"
+                                                          " or 'cylinders[1].firing_deg'")
+        keys.append(match.group(1))
+        keys += [int(i) for i in re.findall(r"\[(\d+)\]", match.group(2))]
+    return keys
+
+
+def set_path(data: dict, path: str, value) -> None:
+    """Set ``path`` (``a.b[1].c``) in the JSON form ``data``; SpecError when the path does not exist.
+
+    A missing last key of an object is created (optional fields such as ``flywheel.stiffness_nm_per_rad``
+    or ``load.moment_nm`` are left out of the JSON form when unset)."""
+    keys = _split_path(path)
+    node = data
+    for depth, key in enumerate(keys):
+        last = depth == len(keys) - 1
+        if isinstance(key, int):
+            if not isinstance(node, list) or key >= len(node):
+                raise SpecError(f"options.parameters.{path}", f"index [{key}] does not exist in the description")
+        elif not isinstance(node, dict) or (key not in node and not last):
+            raise SpecError(f"options.parameters.{path}", f"'{key}' does not exist in the description")
+        if last:
+            node[key] = value
+        else:
+            node = node[key]
+
+
+def grid_points(parameters: dict) -> list[dict]:
+    """The full grid of ``{path: values}`` as a list of ``{path: value}``, the first path varying slowest."""
+    if not isinstance(parameters, dict) or not parameters:
+        raise SpecError("options.parameters", "must be an object {path: values} with at least one path")
+    paths = list(parameters)
+    axes = [expand_values(p, parameters[p]) for p in paths]
+    count = math.prod(len(a) for a in axes)
+    if count > MAX_POINTS:
+        raise SpecError("options.parameters", f"the grid has {count} points, more than {MAX_POINTS}")
+    return [dict(zip(paths, combo, strict=True)) for combo in product(*axes)]
+
+
+# ---------------------------------------------------------------------------------------------- options
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    """Options of a sweep.
+
+    model : the model run at every point (any of :data:`engines.models.MODELS` but ``sweep``)
+    model_options : that model's options, the same at every point
+    parameters : ``{path: values}``, the full grid; or
+    points : an explicit list of ``{path: value}`` objects (exactly one of the two)
+    metrics : names collected per point (:data:`METRICS` or scalar names of the model's result)
+    executor : "auto" (Dask when CRANKSIM_DASK_SCHEDULER is set, else processes), "process", "dask", "serial"
+    workers : local worker processes (default CRANKSIM_SWEEP_WORKERS or the core count)
+    retries : times a point whose worker died is run again (alone) before it is reported failed
+    """
+
+    model: str = "analytic"
+    model_options: dict = field(default_factory=dict)
+    parameters: dict | None = None
+    points: list | None = None
+    metrics: list = field(default_factory=lambda: ["cyclic_irregularity"])
+    executor: str = "auto"
+    workers: int | None = None
+    retries: int = 1
+
+    def __post_init__(self):
+        from engines.description import checks
+        from engines.models import MODELS
+
+        if self.model == "sweep" or self.model not in MODELS:
+            known = ", ".join(m for m in MODELS if m != "sweep")
+            raise SpecError("model", f"must be one of {known}, got {self.model!r}")
+        if not isinstance(self.model_options, dict):
+            raise SpecError("model_options", "must be an object of the model's options")
+        if (self.parameters is None) == (self.points is None):
+            raise SpecError("parameters", "give either parameters (a grid) or points (a list), not both or neither")
+        if self.points is not None:
+            if not isinstance(self.points, list | tuple) or not self.points:
+                raise SpecError("points", "must be a non-empty list of {path: value} objects")
+            if len(self.points) > MAX_POINTS:
+                raise SpecError("points", f"holds {len(self.points)} points, more than {MAX_POINTS}")
+            for i, point in enumerate(self.points):
+                if not isinstance(point, dict) or not point:
+                    raise SpecError(f"points[{i}]", "must be a non-empty object {path: value}")
+        if isinstance(self.metrics, str) or not isinstance(self.metrics, list | tuple) or not self.metrics:
+            raise SpecError("metrics", f"must be a non-empty list of names, e.g. {list(METRICS[:2])}")
+        for i, name in enumerate(self.metrics):
+            if not isinstance(name, str) or not name:
+                raise SpecError(f"metrics[{i}]", "must be a non-empty string")
+        if "differences" in self.metrics and self.model != "compare":
+            raise SpecError("metrics", f"'differences' is the Table-14 metric of model 'compare', not {self.model!r}")
+        checks.choice("executor", self.executor, EXECUTORS)
+        if self.workers is not None:
+            checks.integer("workers", self.workers, 1, 1024)
+        checks.integer("retries", self.retries, 0, 10)
+
+    def point_list(self) -> list[dict]:
+        """The points of the sweep, ``[{path: value}]``."""
+        if self.points is not None:
+            return [dict(p) for p in self.points]
+        return grid_points(self.parameters)
+
+
+# ---------------------------------------------------------------------------------------------- metrics
+
+
+def _number(value):
+    """A JSON-safe number: floats that are not finite become None."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bool) or value is None:
+        return value
+    if isinstance(value, int | float):
+        return float(value) if math.isfinite(value) else None
+    return value
+
+
+def _lookup(scalars: dict, name: str, model: str):
+    """A scalar by name; a dotted name reaches into nested scalars; compare falls back to its MBS scalars."""
+    node = scalars
+    for part in name.split("."):
+        if not isinstance(node, dict) or part not in node:
+            node = None
+            break
+        node = node[part]
+    if node is None and model == "compare" and isinstance(scalars.get("mbs"), dict):
+        return _lookup(scalars["mbs"], name, "")
+    return node
+
+
+def _columns(name: str, value) -> dict:
+    if isinstance(value, list | tuple):
+        if all(isinstance(v, int | float | np.generic) for v in value):
+            return {f"{name}_{k}": _number(v) for k, v in enumerate(value, start=1)}
+        return {}
+    if isinstance(value, int | float | np.generic) or value is None:
+        return {name: _number(value)}
+    return {}
+
+
+def collect_metrics(result: dict, metrics) -> tuple[dict, list[str]]:
+    """Metric columns of one result (its JSON form), and the names that the result does not have."""
+    scalars, model = result.get("scalars", {}), result.get("model", "")
+    out, missing = {}, []
+
+    def get(name):
+        value = _lookup(scalars, name, model)
+        if value is None:
+            missing.append(name)
+        return value
+
+    for name in metrics:
+        if name == "free_force_amplitude":
+            for direction in ("vertical", "horizontal"):
+                key = f"free_force_{direction}_amplitude_n"
+                out[key] = _number(_lookup(scalars, key, model))
+            if out["free_force_vertical_amplitude_n"] is None:
+                missing.append(name)
+        elif name == "torque_amplitude":
+            top, bottom = _lookup(scalars, "torque_max_nm", model), _lookup(scalars, "torque_min_nm", model)
+            out["torque_amplitude_nm"] = _number(0.5 * (top - bottom)) if top is not None else None
+            if top is None:
+                missing.append(name)
+        elif name == "section_moment_amplitudes":
+            value = get("section_moment_amplitude_nm")
+            out.update(_columns("section_moment_amplitude_nm", value if value is not None else []))
+        elif name == "differences":
+            for item in scalars.get("differences", []):
+                out[f"{item['quantity']}_relative_difference"] = _number(item.get("relative_difference"))
+                out[f"{item['quantity']}_mbs_amplitude"] = _number(item.get("mbs_amplitude"))
+        else:
+            value = get(name)
+            columns = _columns(name, value)
+            if value is not None and not columns:
+                missing.append(name)
+            out.update(columns or {name: None})
+    return out, missing
+
+
+# ---------------------------------------------------------------------------------------------- one point
+
+
+def run_point(task: dict) -> dict:
+    """Run one point in a worker: ``task`` = ``{"spec", "model", "model_options", "metrics"}`` (plain data).
+
+    Returns ``{"status", "message", "metrics", "wall_s"}``; never raises for a model failure."""
+    from engines.models import run_model
+
+    started = time.perf_counter()
+    try:
+        spec = from_dict(task["spec"])
+        result = run_model(task["model"], spec, task["model_options"]).to_dict()
+    except SpecError as err:
+        return {"status": "failed", "message": f"invalid: {err}", "metrics": {}, "wall_s": 0.0}
+    except Exception as err:  # noqa: BLE001 - a model bug fails this point, not the sweep
+        return {"status": "failed", "message": f"{type(err).__name__}: {err}", "metrics": {},
+                "wall_s": time.perf_counter() - started}
+    metrics, missing = collect_metrics(result, task["metrics"])
+    status, message = result["status"], result["message"]
+    if result["status"] == "succeeded" and missing:
+        message = f"not in the {task['model']} result: {', '.join(missing)}"
+    return {"status": "succeeded" if status == "succeeded" else "failed", "message": message,
+            "metrics": metrics if status == "succeeded" else {}, "wall_s": time.perf_counter() - started}
+
+
+def guarded(point_function: Callable[[dict], dict], task: dict) -> dict:
+    """``point_function(task)`` with any exception turned into a failed outcome (an exception that does not
+    pickle, such as SpecError, would otherwise break the process pool on its way back)."""
+    started = time.perf_counter()
+    try:
+        return point_function(task)
+    except Exception as err:  # noqa: BLE001 - one point's failure, reported with the point
+        return {"status": "failed", "message": f"{type(err).__name__}: {err}", "metrics": {},
+                "wall_s": time.perf_counter() - started}
+
+
+# ---------------------------------------------------------------------------------------------- the sweep
+
+
+@dataclass
+class _Point:
+    index: int
+    values: dict
+    task: dict | None
+    attempts: int = 0
+    isolated: bool = False  # run alone, to find out whether it is the one that kills its worker
+    outcome: dict | None = None
+
+
+def _prepare(base: dict, options: SweepOptions) -> list[_Point]:
+    points = []
+    for index, values in enumerate(options.point_list()):
+        data = copy.deepcopy(base)
+        for path, value in values.items():
+            set_path(data, path, value)  # an unknown path is the caller's mistake: raises for the whole sweep
+        try:
+            spec = to_dict(from_dict(data))
+        except SpecError as err:
+            points.append(_Point(index, values, None, outcome={"status": "failed", "message": f"invalid: {err}",
+                                                               "metrics": {}, "wall_s": 0.0}))
+            continue
+        task = {"spec": spec, "model": options.model, "model_options": dict(options.model_options),
+                "metrics": list(options.metrics)}
+        points.append(_Point(index, values, task))
+    return points
+
+
+def _rows(points: list[_Point], paths: list[str]) -> tuple[list[dict], list[str]]:
+    metric_names: list[str] = []
+    for p in points:
+        for name in (p.outcome or {}).get("metrics", {}):
+            if name not in metric_names:
+                metric_names.append(name)
+    rows = []
+    for p in points:
+        outcome = p.outcome or {"status": "cancelled", "message": "cancelled before it ran", "metrics": {}}
+        row = {"point": p.index, **{path: _number(p.values.get(path)) for path in paths}}
+        row.update({name: _number(outcome["metrics"].get(name)) for name in metric_names})
+        row.update({"status": outcome["status"], "message": outcome["message"],
+                    "wall_s": round(float(outcome.get("wall_s", 0.0)), 6)})
+        rows.append(row)
+    columns = ["point", *paths, *metric_names, "status", "message", "wall_s"]
+    return rows, columns
+
+
+def _finite_columns(rows: list[dict], columns: list[str]) -> dict:
+    series = {}
+    for name in columns:
+        values = [row[name] for row in rows]
+        if all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in values):
+            series[name] = values
+    return series
+
+
+def run_sweep(
+    spec: Cranktrain,
+    options: SweepOptions | None = None,
+    progress: Callable[[float, str], bool] | None = None,
+    *,
+    executor=None,
+    point_function: Callable[[dict], dict] = run_point,
+) -> ModelResult:
+    """Run the sweep; one row per point, failed and cancelled points included.
+
+    ``executor`` (Python callers only) replaces the one the options and the environment choose;
+    ``point_function`` replaces :func:`run_point` (a picklable top-level function; tests use it)."""
+    options = options or SweepOptions(parameters={"flywheel.inertia_kgm2": [spec.flywheel.inertia_kgm2]})
+    started = time.perf_counter()
+    paths: list[str] = []
+    for values in options.point_list():
+        paths += [p for p in values if p not in paths]
+    points = _prepare(to_dict(spec), options)
+    todo = deque(p for p in points if p.task is not None)
+    warnings: list[str] = []
+    own = executor is None
+    if own:
+        executor, warnings = make_executor(options, len(todo))
+    report = progress or (lambda fraction, message: True)
+    total = len(points)
+    finished = total - len(todo)
+    suspects: deque[_Point] = deque()  # in flight when a worker died: run again one at a time
+    in_flight: dict = {}
+    cancelled = False
+    crashes = 0
+
+    call = functools.partial(guarded, point_function)
+
+    def submit(point, isolated=False):
+        point.attempts += 1
+        point.isolated = isolated
+        in_flight[executor.submit(call, point.task)] = point
+
+    try:
+        cancelled = report(finished / max(total, 1), f"{finished}/{total} points") is False
+        while (todo or suspects or in_flight) and not cancelled:
+            if suspects:
+                if not in_flight:
+                    submit(suspects.popleft(), isolated=True)
+            else:
+                while todo and len(in_flight) < IN_FLIGHT_PER_WORKER * executor.workers:
+                    submit(todo.popleft())
+            done, _ = executor.wait(set(in_flight), WAIT_TICK_S)
+            broken = []
+            for future in done:
+                point = in_flight.pop(future)
+                try:
+                    point.outcome = executor.result(future)
+                except WorkerDied as err:
+                    broken.append((point, str(err)))
+                    continue
+                except Exception as err:  # noqa: BLE001 - an infrastructure failure of one point
+                    point.outcome = {"status": "failed", "message": f"{type(err).__name__}: {err}", "metrics": {},
+                                     "wall_s": 0.0}
+                finished += 1
+            if broken:
+                crashes += 1
+                for future, point in list(in_flight.items()):  # the pool is gone: so are the points in it
+                    del in_flight[future]
+                    if future.done() and not future.cancelled() and future.exception() is None:
+                        point.outcome = future.result()
+                        finished += 1
+                    else:
+                        broken.append((point, "lost when the worker pool broke"))
+                executor.restart()
+                for point, message in sorted(broken, key=lambda b: b[0].index):
+                    if point.isolated or point.attempts > options.retries:
+                        point.outcome = {"status": "failed", "message": f"{message} (the point ran"
+                                         f" {point.attempts} time(s), the last alone)" if point.isolated
+                                         else f"{message}", "metrics": {}, "wall_s": 0.0}
+                        finished += 1
+                    else:
+                        suspects.append(point)
+            cancelled = report(finished / max(total, 1), f"{finished}/{total} points") is False
+        if cancelled:
+            for future in list(in_flight):
+                executor.cancel(future)
+    finally:
+        if own:
+            executor.close(cancel=cancelled)
+
+    rows, columns = _rows(points, paths)
+    counts = {s: sum(r["status"] == s for r in rows) for s in ROW_STATUSES}
+    if crashes:
+        warnings.append(f"a worker died {crashes} time(s); the points it ran were retried alone")
+    scalars = {
+        "rows": rows,
+        "columns": columns,
+        "parameters": paths,
+        "metrics": list(options.metrics),
+        "model": options.model,
+        "points": total,
+        "succeeded": counts["succeeded"],
+        "failed": counts["failed"],
+        "cancelled": counts["cancelled"],
+        "executor": executor.name,
+        "workers": executor.workers,
+        "wall_s": time.perf_counter() - started,
+    }
+    series = _finite_columns(rows, columns[:-3] + ["wall_s"])
+    if cancelled:
+        return ModelResult(model="sweep", spec=spec, scalars=scalars, series=series, status="cancelled",
+                           message=f"cancelled after {finished} of {total} points", warnings=warnings)
+    message = f"{counts['failed']} of {total} points failed" if counts["failed"] else ""
+    return ModelResult(model="sweep", spec=spec, scalars=scalars, series=series, message=message,
+                       warnings=warnings)
+

@@ -1,0 +1,528 @@
+"""The thesis' case studies (chapter 5, Table 14, appendix 11) as sweeps, and as one command.
+
+=====================  ==========================================================================
+study                  what it reproduces
+=====================  ==========================================================================
+``irregularity``       (a) cyclic irregularity against flywheel inertia at 750 and 4000 rpm
+                       (Figure 32: one cylinder, Figure 44: two cylinders)
+``table14``            (b) Table 14: largest MBS-kinetostatic differences for 1, 2, 4 cylinders,
+                       750 / 4000 rpm, big and small flywheel, with the cause letters C, T, S, E, D
+``torsion_vs_rigid``   (c) Tables 11, 12: torsional vibration against rigid-body dynamics, from the
+                       stiff-shaft MBS variant (stiffness x 100) of the low-inertia two-cylinder cases
+``numerical_damping``  (d) Figure 51: period error of the free torsional vibration against steps/rev
+``torsional_response`` (e) Figures 37, 54: MBS run-up against the frequency-domain sweep
+=====================  ==========================================================================
+
+Every study but (d) runs its points with :func:`engines.studies.sweep.run_sweep` (process pool or Dask);
+:data:`SWEEP_PRESETS` holds the plain-sweep form of (a) and (b) for the API (``{"model": "sweep", ...}``).
+
+Cause letters (Table 14) are derived from variant runs of the same case, never copied:
+C (constant speed of the kinetostatic model) — the difference stays with a stiff shaft and vanishes
+when the MBS runs with ``constant_speed=True``; T (torsion) — most of it vanishes with
+``stiffness_factor=100``; S (static moments) — the section-moment difference against the frequency model
+with ``static_moments="exclude"`` (the V-Engine way, the thesis' reference) mostly vanishes with
+``"include"``; E (linearisation) — Frahme's constant inertia against the exact mean inertia in the
+eigen-analysis; D (numerical damping) — the period error of the integrator at the steps/rev used.
+
+Our gas curve is the shipped default, not the thesis' measured IAV data: every difference that involves
+the gas force (all MBS-kinetostatic differences of the gas cases, the section moments, the response
+levels) is expected to differ from the thesis' numbers. Only the kinetostatic free forces depend on
+the mass forces alone; those must match the appendix to the printed digits (:data:`MASS_FORCE_CHECKS`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from engines.description.cranktrain import Cranktrain, Cylinder, Flywheel, Load, from_dict, to_dict
+from engines.presets import THESIS_CRANKSHAFT, firing_order_cylinders, preset
+
+SIGNIFICANT = 0.02  # A relative difference below this is "not significant" ("-" in Table 14).
+CAUSE_SHARE = 0.25  # A variant explains a cause when it removes (T, S) or keeps (C) this share of the difference.
+STIFF_FACTOR = 100.0  # Thesis 5.4.9: crankshaft stiffness x 100 for the "rigid" MBS.
+GAS_NOTE = ("our gas curve is the shipped default, not the thesis' measured IAV data: differences that involve"
+            " the gas force are expected to differ from the thesis")
+QUICK_STEPS_PER_REV = 50  # MBS steps/rev of the quick mode (a smoke run: far too coarse for torsion).
+QUICK_NOTE = ("quick mode: coarse MBS (50 steps/rev, no settling cycle) - a smoke run of the whole study, its MBS"
+              " numbers are not comparable with the thesis (use the full mode: 400 steps/rev, 2 settling cycles)")
+
+# Table 14 cases: (cylinders, speed_rpm, flywheel inertia kg m^2), in the order of the table.
+TABLE14_CASES = ((1, 750.0, 1.0), (1, 750.0, 0.05), (1, 4000.0, 1.0), (1, 4000.0, 0.0),
+                 (2, 750.0, 1.0), (2, 750.0, 0.05), (2, 4000.0, 1.0), (2, 4000.0, 0.0), (4, 4000.0, 0.5))
+RUN_ORDER = (8, 0, 1, 2, 3, 4, 5, 6, 7)  # Cases submitted longest first (the four-cylinder engine) to balance the pool.
+# The thesis' values (appendix 11, Numerical Results 1-21): relative difference (None = not significant) and
+# the cause letters of Table 14, per case and quantity.
+THESIS_TABLE14 = {
+    (1, 750.0, 1.0): {"free_force": (0.0875, "C"), "torque": (None, "")},
+    (1, 750.0, 0.05): {"free_force": (0.4929, "C"), "torque": (None, "")},
+    (1, 4000.0, 1.0): {"free_force": (None, ""), "torque": (None, "")},
+    (1, 4000.0, 0.0): {"free_force": (0.4321, "C"), "torque": (0.0894, "C")},
+    (2, 750.0, 1.0): {"free_force": (0.0936, "C"), "torque": (None, "")},
+    (2, 750.0, 0.05): {"free_force": (0.6564, "T"), "torque": (0.0221, "")},
+    (2, 4000.0, 1.0): {"free_force": (None, ""), "torque": (None, ""), "section_moment": (0.0756, "S"),
+                       "natural_frequency": (0.07, "E D")},
+    (2, 4000.0, 0.0): {"free_force": (0.2667, "C"), "torque": (0.2242, "C T")},
+    (4, 4000.0, 0.5): {"free_force": (0.0456, "T"), "torque": (0.1527, "T"), "section_moment": (0.1986, "S")},
+}
+# Kinetostatic values that depend on the mass forces only (appendix): free force at the angle of the biggest
+# difference, which is the extreme of the kinetostatic curve here.
+MASS_FORCE_CHECKS = (
+    {"case": (1, 750.0), "scalar": "free_force_vertical_max_n", "thesis_n": 180.43, "source": "Numerical Results 1, 2"},
+    {"case": (1, 4000.0), "scalar": "free_force_vertical_max_n", "thesis_n": 5132.19, "source": "Numerical Result 4"},
+    {"case": (2, 750.0), "scalar": "free_force_vertical_max_n", "thesis_n": 83.27, "source": "Numerical Result 9"},
+    {"case": (2, 4000.0), "scalar": "free_force_vertical_max_n", "thesis_n": 2368.71, "source": "Numerical Result 12"},
+)
+IRREGULARITY_INERTIAS = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0)  # kg m^2, Figures 32 and 44
+IRREGULARITY_SPEEDS = (750.0, 4000.0)  # rpm
+DAMPING_STEPS = (60, 100, 180, 250, 400, 800, 1600)  # steps/rev of study (d)
+DAMPING_STEPS_QUICK = (100, 180, 400)
+THESIS_PERIOD_ERROR = {180: 0.05, 400: 0.02}  # Thesis 5.4.10: about 5 % at 180 steps/rev, 2 % at 400
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """MBS settings of a study run; ``quick`` makes every study short (tests, smoke runs)."""
+
+    quick: bool = False
+
+    @property
+    def mbs(self) -> dict:
+        if self.quick:
+            return {"steps_per_rev": QUICK_STEPS_PER_REV, "settle_cycles": 0}
+        return {"steps_per_rev": 400, "settle_cycles": 2}
+
+    @property
+    def compare(self) -> dict:
+        """Options of the compare model: the MBS settings, harmonics below the grid's Nyquist limit."""
+        return {**self.mbs, "harmonics": min(50, self.mbs["steps_per_rev"] // 2 - 1)}
+
+
+def case_spec(cylinders: int, speed_rpm: float, inertia_kgm2: float) -> Cranktrain:
+    """A thesis case: the chapter-5 engine with 1, 2 or 4 cylinders, gas, and the load = mean gas moment.
+
+    The thesis loads the one-cylinder engine with a speed-proportional moment balanced at the nominal speed;
+    here every case carries the constant mean gas moment (the same mean, one steady state for every speed)."""
+    base = preset("thesis-2cyl-gas")
+    if cylinders == 1:
+        cyls = (Cylinder(tdc_deg=0.0, firing_deg=360.0),)
+    elif cylinders == 2:
+        cyls = base.cylinders
+    else:
+        cyls = firing_order_cylinders([1, 3, 4, 2], 180.0, axial_pitch_m=0.09)
+    return base.with_changes(name=f"{cylinders}-cylinder, {speed_rpm:g} rpm, J_F = {inertia_kgm2:g} kg m^2",
+                             cylinders=cyls, speed_rpm=speed_rpm, flywheel=Flywheel(inertia_kgm2=inertia_kgm2),
+                             load=Load(kind="mean_gas"), crankshaft=THESIS_CRANKSHAFT)
+
+
+def case_point(cylinders: int, speed_rpm: float, inertia_kgm2: float) -> dict:
+    """The sweep point (``{path: value}``) that turns the two-cylinder base into a thesis case."""
+    spec = to_dict(case_spec(cylinders, speed_rpm, inertia_kgm2))
+    return {"name": spec["name"], "cylinders": spec["cylinders"], "crankshaft": spec["crankshaft"],
+            "speed_rpm": speed_rpm, "flywheel.inertia_kgm2": inertia_kgm2}
+
+
+def irregularity_sweep(cylinders: int, model: str = "analytic", model_options: dict | None = None) -> tuple:
+    """(a) as a sweep: base description and options, inertia x speed, metric cyclic irregularity."""
+    return to_dict(case_spec(cylinders, 4000.0, 1.0)), {
+        "model": model, "model_options": dict(model_options or {}), "metrics": ["cyclic_irregularity"],
+        "parameters": {"flywheel.inertia_kgm2": list(IRREGULARITY_INERTIAS), "speed_rpm": list(IRREGULARITY_SPEEDS)}}
+
+
+def table14_sweep(quick: bool = False) -> tuple:
+    """(b) as a plain sweep of the compare model (the Table-14 metric, without the cause letters)."""
+    return to_dict(case_spec(2, 4000.0, 1.0)), {
+        "model": "compare", "model_options": StudySettings(quick).compare, "metrics": ["differences"],
+        "points": [case_point(*TABLE14_CASES[i]) for i in RUN_ORDER]}
+
+
+SWEEP_PRESETS = {  # name -> () -> (base description JSON, sweep options JSON)
+    "thesis-irregularity-1cyl": lambda: irregularity_sweep(1),
+    "thesis-irregularity-2cyl": lambda: irregularity_sweep(2),
+    "thesis-table14": lambda: table14_sweep(False),
+}
+
+
+# ---------------------------------------------------------------------------------------------- (b) one case
+
+
+def _largest(mbs, reference, grid) -> dict:
+    from engines.studies.compare import largest_difference
+
+    return largest_difference(np.asarray(mbs, dtype=float), np.asarray(reference, dtype=float), np.asarray(grid))
+
+
+def _cell(prefix: str, d: dict) -> dict:
+    return {f"{prefix}_rel": d["relative_difference"], f"{prefix}_mbs": d["mbs_value"],
+            f"{prefix}_ref": d["reference_value"], f"{prefix}_amp": d["mbs_amplitude"], f"{prefix}_deg": d["angle_deg"]}
+
+
+def table14_point(task: dict) -> dict:
+    """One Table-14 case in a sweep worker: compare, the stiff-shaft and the constant-speed MBS, the frequency
+    model with and without static moments, the eigen-analysis with three inertia models; flat metric columns."""
+    from engines.models import run_model
+
+    started = time.perf_counter()
+    spec = from_dict(task["spec"])
+    options = dict(task["model_options"])
+    compare = run_model("compare", spec, {**options, "static_moments": "include"})
+    mbs = {k: options[k] for k in ("steps_per_rev", "settle_cycles", "rho_inf") if k in options}
+    if not compare.ok:
+        return {"status": "failed", "message": f"compare: {compare.message}", "metrics": {}, "wall_s": 0.0}
+    grid = compare.series["shaft_deg"]
+    curves = compare.series["models"]
+    kin = curves["kinetostatic"]
+    full = curves["mbs"]
+    out = {"kinetostatic_free_force_max_n": compare.scalars["kinetostatic"]["free_force_vertical_max_n"],
+           "kinetostatic_free_force_min_n": compare.scalars["kinetostatic"]["free_force_vertical_min_n"],
+           "mbs_cyclic_irregularity": compare.scalars["mbs"]["cyclic_irregularity"]}
+    variants = {}
+    for label, extra in (("stiff", {"stiffness_factor": STIFF_FACTOR}), ("constant", {"constant_speed": True})):
+        run = run_model("mbs", spec, {**mbs, **extra})
+        if not run.ok:
+            return {"status": "failed", "message": f"mbs ({label}): {run.message}", "metrics": {}, "wall_s": 0.0}
+        variants[label] = run.series
+    for quantity, column in (("free_force", "free_force_vertical_n"), ("torque", "torque_nm")):
+        out.update(_cell(f"{quantity}_full", _largest(full[column], kin[column], grid)))
+        out.update(_cell(f"{quantity}_stiff", _largest(variants["stiff"][column], kin[column], grid)))
+        out.update(_cell(f"{quantity}_constant", _largest(variants["constant"][column], kin[column], grid)))
+        torsion = _largest(full[column], variants["stiff"][column], grid)  # flexible against stiff MBS
+        out[f"{quantity}_torsion_rel"] = torsion["relative_difference"]
+    if spec.n_cylinders > 1:
+        excluded = run_model("frequency", spec, {"static_moments": "exclude", "step_deg": 360.0 / mbs["steps_per_rev"],
+                                                 "harmonics": options.get("harmonics", 50)})
+        for k, (m, ref_in) in enumerate(zip(full["section_moment_nm"], curves["frequency"]["section_moment_nm"],
+                                            strict=True), start=1):
+            out.update(_cell(f"section_moment{k}_include", _largest(m, ref_in, grid)))
+            ref_ex = excluded.series["section_moment_nm"][k - 1]
+            out.update(_cell(f"section_moment{k}_exclude", _largest(m, ref_ex, grid)))
+        for model in ("frahme", "exact_mean", "crank_only"):
+            eigen = run_model("frequency", spec, {"inertia_model": model})
+            out[f"natural_frequency_{model}_hz"] = eigen.scalars["natural_frequencies_hz"][0]
+    return {"status": "succeeded", "message": "", "metrics": out, "wall_s": time.perf_counter() - started}
+
+
+def _rel(value) -> float:
+    return 0.0 if value is None else float(value)
+
+
+def cause_letters(row: dict, quantity: str) -> str:
+    """The Table-14 letters of a free-force or torque cell from the variant columns of a case row."""
+    full = _rel(row.get(f"{quantity}_full_rel"))
+    if full < SIGNIFICANT:
+        return ""
+    stiff, constant = _rel(row.get(f"{quantity}_stiff_rel")), _rel(row.get(f"{quantity}_constant_rel"))
+    letters = []
+    if stiff >= CAUSE_SHARE * full and stiff >= SIGNIFICANT and constant < SIGNIFICANT:
+        letters.append("C")
+    if full - stiff >= CAUSE_SHARE * full:
+        letters.append("T")
+    return " ".join(letters) or "?"
+
+
+def section_letters(row: dict, k: int) -> str:
+    excluded = _rel(row.get(f"section_moment{k}_exclude_rel"))
+    included = _rel(row.get(f"section_moment{k}_include_rel"))
+    if excluded < SIGNIFICANT:
+        return ""
+    return "S" if excluded - included >= CAUSE_SHARE * excluded else "?"
+
+
+# ---------------------------------------------------------------------------------------------- (d) damping
+
+
+def free_vibration_period(steps_per_rev: int, rho_inf: float = 0.9, speed_rpm: float = 4000.0,
+                          inertias=(1.006, 0.006), stiffness: float = 400000.0, periods: int = 12) -> dict:
+    """(d) Two inertias on a torsional spring (the two-cylinder engine's shaft, thesis Figure 40) vibrating freely,
+    integrated by generalized-alpha with the step of ``steps_per_rev`` at ``speed_rpm``: the period from the
+    zero crossings of the twist against the exact period, and the amplitude decay per period."""
+    from engines.mbs import GROUND, MultibodySystem, RevoluteJoint, RigidBody, RotationalSpringDamper, simulate
+
+    j1, j2 = inertias
+    omega_n = math.sqrt(stiffness * (1.0 / j1 + 1.0 / j2))
+    exact = 2.0 * math.pi / omega_n
+    rate = 1.0  # rad/s relative speed at t = 0, zero net momentum
+    s = MultibodySystem()
+    s.add_body(RigidBody("crank1", mass=1.0, inertia=j1, omega=-rate * j2 / (j1 + j2)))
+    s.add_body(RigidBody("crank2", mass=1.0, inertia=j2, omega=rate * j1 / (j1 + j2)))
+    s.add_joint(RevoluteJoint("bearing1", body_i="crank1", body_j=GROUND))
+    s.add_joint(RevoluteJoint("bearing2", body_i="crank2", body_j=GROUND))
+    s.add_force(RotationalSpringDamper("section1", body_i="crank1", body_j="crank2", stiffness=stiffness))
+    step = 60.0 / speed_rpm / steps_per_rev
+    sim = simulate(s, periods * exact, step, rho_inf=rho_inf, path="numpy")
+    if not sim.success:
+        return {"steps_per_rev": steps_per_rev, "status": "failed", "message": sim.message}
+    twist = sim.coordinate("crank2") - sim.coordinate("crank1")
+    t = sim.t
+    up = np.nonzero((twist[:-1] < 0.0) & (twist[1:] >= 0.0))[0]  # upward zero crossings, linear interpolation
+    crossings = t[up] - twist[up] * (t[up + 1] - t[up]) / (twist[up + 1] - twist[up])
+    period = float(np.mean(np.diff(crossings))) if crossings.size > 2 else math.nan
+    peaks = [float(np.max(np.abs(twist[(t >= a) & (t < b)]))) for a, b in zip(crossings, crossings[1:], strict=False)]
+    decay = float((peaks[-1] / peaks[0]) ** (1.0 / (len(peaks) - 1))) if len(peaks) > 1 else math.nan
+    return {"steps_per_rev": steps_per_rev, "status": "succeeded", "message": "",
+            "steps_per_period": exact / step, "exact_period_ms": exact * 1e3, "period_ms": period * 1e3,
+            "period_error": period / exact - 1.0, "amplitude_ratio_per_period": decay,
+            "thesis_period_error": THESIS_PERIOD_ERROR.get(steps_per_rev)}
+
+
+# ---------------------------------------------------------------------------------------------- (e) response
+
+
+def torsional_response(cylinders: int, quick: bool) -> dict:
+    """(e) MBS run-up against the frequency-domain sweep: section moment amplitude per working cycle."""
+    from engines.models import run_model
+
+    spec = case_spec(cylinders, 4000.0, 1.0 if cylinders == 2 else 0.5)
+    runup_options = ({"speed_from_rpm": 3000.0, "speed_to_rpm": 3600.0, "rate_rpm_per_s": 3000.0,
+                      "steps_per_rev_at_start": 200} if quick else
+                     {"speed_from_rpm": 1000.0, "speed_to_rpm": 7000.0, "rate_rpm_per_s": 2000.0,
+                      "steps_per_rev_at_start": 800})
+    runup = run_model("mbs-runup", spec, runup_options)
+    out = {"cylinders": cylinders, "runup_options": runup_options, "status": runup.status, "message": runup.message}
+    if not runup.ok:
+        return out
+    speeds = np.asarray(runup.series["speed_rpm"])
+    lo, hi = runup_options["speed_from_rpm"], runup_options["speed_to_rpm"]
+    sweeps = {mode: run_model("frequency-sweep", spec, {"speed_from_rpm": lo, "speed_to_rpm": hi,
+                                                        "speed_step_rpm": 10.0 if quick else 20.0,
+                                                        "static_moments": mode})
+              for mode in ("include", "exclude")}
+    out["speed_rpm"] = speeds.tolist()
+    out["sections"] = []
+    for k, mbs_amplitude in enumerate(runup.series["section_moment_amplitude_nm"]):
+        section = {"section": k + 1, "mbs_nm": np.asarray(mbs_amplitude).tolist()}
+        for mode, sweep in sweeps.items():
+            grid = np.asarray(sweep.series["speed_rpm"])
+            ref = np.interp(speeds, grid, np.asarray(sweep.series["section_moment_amplitude_nm"][k]))
+            section[f"frequency_{mode}_nm"] = ref.tolist()
+            ratio = np.asarray(mbs_amplitude) / ref
+            section[f"mean_ratio_mbs_to_{mode}"] = float(np.mean(ratio)) if ratio.size else math.nan
+        out["sections"].append(section)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------- the command
+
+
+def _fmt(value, digits: int = 1, percent: bool = True) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "-"
+    return f"{100 * value:.{digits}f}%" if percent else f"{value:.{digits}f}"
+
+
+def _cell_text(rel, letters: str) -> str:
+    if rel is None or rel < SIGNIFICANT:
+        return "-"
+    return f"{100 * rel:.1f}% {letters}".strip()
+
+
+def table14_rows(rows: list[dict]) -> list[dict]:
+    """The Table-14 summary: one entry per case and quantity, ours against the thesis."""
+    summary = []
+    for row, case in zip(rows, TABLE14_CASES, strict=True):
+        thesis = THESIS_TABLE14[case]
+        label = f"{case[0]} cyl, {case[1]:g} rpm, J_F {case[2]:g}"
+        if row["status"] != "succeeded":
+            summary.append({"case": label, "quantity": "all", "ours": f"failed: {row['message']}", "thesis": ""})
+            continue
+        for quantity in ("free_force", "torque"):
+            rel = row.get(f"{quantity}_full_rel")
+            t_rel, t_letters = thesis[quantity]
+            letters = cause_letters(row, quantity)
+            summary.append({"case": label, "quantity": quantity, "relative_difference": rel, "letters": letters,
+                            "ours": _cell_text(rel, letters), "thesis": _cell_text(t_rel, t_letters),
+                            "stiff_rel": row.get(f"{quantity}_stiff_rel"),
+                            "constant_speed_rel": row.get(f"{quantity}_constant_rel"),
+                            "mbs_value": row.get(f"{quantity}_full_mbs"),
+                            "kinetostatic_value": row.get(f"{quantity}_full_ref"),
+                            "mbs_amplitude": row.get(f"{quantity}_full_amp")})
+        if "section_moment" in thesis:
+            k = max((int(name[len("section_moment"):-len("_exclude_rel")]) for name in row
+                     if name.startswith("section_moment") and name.endswith("_exclude_rel")),
+                    key=lambda i: _rel(row[f"section_moment{i}_exclude_rel"]))
+            rel = row[f"section_moment{k}_exclude_rel"]
+            t_rel, t_letters = thesis["section_moment"]
+            summary.append({"case": label, "quantity": f"section_moment[{k}]", "relative_difference": rel,
+                            "letters": section_letters(row, k), "ours": _cell_text(rel, section_letters(row, k)),
+                            "thesis": _cell_text(t_rel, t_letters),
+                            "with_static_moments_rel": row[f"section_moment{k}_include_rel"],
+                            "mbs_value": row[f"section_moment{k}_exclude_mbs"],
+                            "kinetostatic_value": row[f"section_moment{k}_exclude_ref"],
+                            "mbs_amplitude": row[f"section_moment{k}_exclude_amp"]})
+        if "natural_frequency" in thesis:
+            frahme, exact = row["natural_frequency_frahme_hz"], row["natural_frequency_exact_mean_hz"]
+            linearisation = abs(frahme / exact - 1)
+            summary.append({"case": label, "quantity": "natural_frequency", "relative_difference": linearisation,
+                            "letters": "E", "ours": f"{100 * linearisation:.1f}% E (+ D, study d)",
+                            "thesis": _cell_text(*thesis["natural_frequency"]),
+                            "frahme_hz": frahme, "exact_mean_hz": exact,
+                            "crank_only_hz": row["natural_frequency_crank_only_hz"]})
+    return summary
+
+
+def mass_force_checks() -> list[dict]:
+    """The kinetostatic values that depend on the mass forces only, against the thesis' appendix."""
+    from engines.models import run_model
+
+    out = []
+    for check in MASS_FORCE_CHECKS:
+        cyl, speed = check["case"]
+        ours = run_model("kinetostatic", case_spec(cyl, speed, 1.0)).scalars[check["scalar"]]
+        out.append({"case": f"{cyl} cyl, {speed:g} rpm", "source": check["source"], "thesis_n": check["thesis_n"],
+                    "ours_n": ours, "match": round(ours, 2) == check["thesis_n"]})
+    return out
+
+
+def _sweep(base: Cranktrain, options: dict, executor, point_function=None):
+    from engines.studies.sweep import SweepOptions, run_point, run_sweep
+
+    return run_sweep(base, SweepOptions(**options), executor=executor, point_function=point_function or run_point)
+
+
+def run_thesis_study(quick: bool = False, executor=None, log=print, workers: int | None = None) -> dict:
+    """All five studies; a JSON-ready mapping (``summary_text`` is the printable report).
+
+    ``executor``: one of :mod:`engines.studies.sweep`'s executors, shared by every sweep of the study (default: the
+    one the environment chooses, a local process pool of ``workers`` processes or Dask)."""
+    from engines.studies.executors import make_executor
+    from engines.studies.sweep import SweepOptions
+
+    own = executor is None
+    if own:
+        executor, _ = make_executor(SweepOptions(parameters={"speed_rpm": [1.0]}, workers=workers), len(TABLE14_CASES))
+    try:
+        return _run_thesis_study(quick, executor, log)
+    finally:
+        if own:
+            executor.close()
+
+
+def _run_thesis_study(quick: bool, executor, log) -> dict:
+    settings = StudySettings(quick)
+    started = time.perf_counter()
+    notes = [GAS_NOTE] + ([QUICK_NOTE] if quick else [])
+    out: dict = {"quick": quick, "mbs_options": settings.mbs, "notes": notes}
+
+    log("(b) Table 14: compare + stiff-shaft + constant-speed MBS for 9 cases ...")
+    base, options = table14_sweep(quick)
+    sweep = _sweep(from_dict(base), options, executor, table14_point)
+    rows = [None] * len(TABLE14_CASES)
+    for row, i in zip(sweep.scalars["rows"], RUN_ORDER, strict=True):
+        rows[i] = row
+    out["table14_cases"] = rows
+    out["table14"] = table14_rows(rows)
+    out["mass_force_checks"] = mass_force_checks()
+
+    log("(c) torsion against rigid-body dynamics (Tables 11, 12) ...")
+    out["torsion_vs_rigid"] = []
+    for row, case in zip(rows, TABLE14_CASES, strict=True):
+        if case[0] == 2 and case[2] < 0.1 and row["status"] == "succeeded":
+            for quantity in ("free_force", "torque"):
+                out["torsion_vs_rigid"].append({
+                    "case": f"2 cyl, {case[1]:g} rpm, J_F {case[2]:g}", "quantity": quantity,
+                    "by_torsional_vibration": row[f"{quantity}_torsion_rel"],
+                    "by_rigid_body_dynamics": row[f"{quantity}_stiff_rel"], "total": row[f"{quantity}_full_rel"]})
+
+    log("(a) cyclic irregularity against flywheel inertia ...")
+    out["irregularity"] = {}
+    models = [("analytic", {})] if quick else [("analytic", {}), ("mbs", settings.mbs)]
+    for cylinders in (1, 2):
+        for model, model_options in models:
+            base, options = irregularity_sweep(cylinders, model, model_options)
+            result = _sweep(from_dict(base), options, executor)
+            out["irregularity"][f"{cylinders}cyl_{model}"] = [
+                {k: r[k] for k in ("flywheel.inertia_kgm2", "speed_rpm", "cyclic_irregularity", "status")}
+                for r in result.scalars["rows"]]
+
+    log("(d) numerical damping: period error against steps/rev ...")
+    out["numerical_damping"] = [free_vibration_period(n) for n in (DAMPING_STEPS_QUICK if quick else DAMPING_STEPS)]
+
+    log("(e) torsional response over speed: MBS run-up against the frequency domain ...")
+    out["torsional_response"] = [torsional_response(c, quick) for c in ((2,) if quick else (2, 4))]
+    out["wall_s"] = time.perf_counter() - started
+    out["summary_text"] = summary_text(out)
+    return out
+
+
+def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *rows, strict=True)]
+    line = lambda cells: "  ".join(str(c).ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()  # noqa: E731
+    return [line(header), line(["-" * w for w in widths]), *[line(r) for r in rows]]
+
+
+def summary_text(out: dict) -> str:
+    """The printable report of :func:`run_thesis_study`."""
+    lines = ["cranksim thesis study" + (" (quick)" if out["quick"] else ""), ""]
+    lines += [f"note: {n}" for n in out["notes"]] + [""]
+    lines += ["Kinetostatic free-force maxima (mass forces only) against the thesis appendix:"]
+    lines += _table(["case", "thesis [N]", "ours [N]", "match", "source"],
+                    [[c["case"], f"{c['thesis_n']:.2f}", f"{c['ours_n']:.2f}", "yes" if c["match"] else "NO",
+                      c["source"]] for c in out["mass_force_checks"]]) + [""]
+    lines += ["(b) Table 14: largest MBS - kinetostatic difference relative to the MBS amplitude "
+              "(section moments against the frequency model without static moments, as V-Engine):"]
+    lines += _table(["case", "quantity", "ours", "thesis", "stiff MBS", "const.-speed MBS", "MBS", "kinetostatic",
+                     "MBS ampl."],
+                    [[r["case"], r["quantity"], r["ours"], r["thesis"], _fmt(r.get("stiff_rel")),
+                      _fmt(r.get("constant_speed_rel", r.get("with_static_moments_rel"))),
+                      _fmt(r.get("mbs_value"), 2, False), _fmt(r.get("kinetostatic_value"), 2, False),
+                      _fmt(r.get("mbs_amplitude"), 2, False)] for r in out["table14"]])
+    lines += ["  letters: C constant speed, T torsion, S static moments, E linearisation (Frahme vs exact mean"
+              " inertia), D numerical damping; '?' a significant difference no variant explains;",
+              "  for section moments the 'const.-speed MBS' column holds the difference with static moments"
+              " included", ""]
+    lines += ["(c) Tables 11/12, low-inertia two-cylinder engine: share of the difference"]
+    lines += _table(["case", "quantity", "by torsional vibration", "by rigid-body dynamics", "total"],
+                    [[r["case"], r["quantity"], _fmt(r["by_torsional_vibration"]), _fmt(r["by_rigid_body_dynamics"]),
+                      _fmt(r["total"])] for r in out["torsion_vs_rigid"]]) + [""]
+    lines += ["(a) cyclic irregularity (w_max - w_min) / w_mean against flywheel inertia (Figures 32, 44):"]
+    for key, rows in out["irregularity"].items():
+        speeds = sorted({r["speed_rpm"] for r in rows})
+        inertias = sorted({r["flywheel.inertia_kgm2"] for r in rows})
+        table = {(r["flywheel.inertia_kgm2"], r["speed_rpm"]): r["cyclic_irregularity"] for r in rows}
+        lines += [f"  {key}:"] + ["  " + x for x in _table(
+            ["J_F [kg m^2]", *[f"{s:g} rpm" for s in speeds]],
+            [[f"{j:g}", *[_fmt(table.get((j, s)), 2) for s in speeds]] for j in inertias])]
+    lines += ["  thesis (5.3.4, 5.4.5, MBS): about 7 % (1 cyl) and 10 % (2 cyl) at 750 rpm with J_F = 1 kg m^2, very"
+              " small at 4000 rpm; falling like 1/J_F and, at a given J_F, steeply with speed", ""]
+    lines += ["(d) numerical damping of generalized-alpha (rho_inf 0.9), free vibration 1.006 / 0.006 kg m^2,"
+              " 400000 Nm/rad at 4000 rpm (Figure 51):"]
+    lines += _table(["steps/rev", "steps/period", "period error", "thesis", "amplitude ratio per period"],
+                    [[str(r["steps_per_rev"]), _fmt(r.get("steps_per_period"), 1, False),
+                      _fmt(r.get("period_error"), 2), _fmt(r.get("thesis_period_error"), 0),
+                      _fmt(r.get("amplitude_ratio_per_period"), 5, False)]
+                     for r in out["numerical_damping"]]) + [""]
+    lines += ["(e) torsional response over speed, MBS run-up / frequency domain (Figures 37, 54):"]
+    for r in out["torsional_response"]:
+        if r["status"] != "succeeded":
+            lines.append(f"  {r['cylinders']} cyl: run-up {r['status']}: {r['message']}")
+            continue
+        for s in r["sections"]:
+            lines.append(f"  {r['cylinders']} cyl, section {s['section']}: mean MBS / frequency = "
+                         f"{s['mean_ratio_mbs_to_include']:.3f} (static moments included), "
+                         f"{s['mean_ratio_mbs_to_exclude']:.3f} (excluded, V-Engine)")
+    lines += ["  (half peak-to-peak amplitudes: a static moment shifts the curve and leaves them alone; the thesis'"
+              " 10 % offset of Figure 37 is that static moment, see the section moments in (b))"]
+    lines += ["", f"wall time {out['wall_s']:.1f} s"]
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(out: dict, directory: Path) -> list[Path]:
+    """study.json, summary.txt and table14.csv in ``directory``."""
+    import csv
+
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = [directory / "study.json", directory / "summary.txt", directory / "table14.csv"]
+    paths[0].write_text(json.dumps(out, indent=1, default=float) + "\n")
+    paths[1].write_text(out["summary_text"])
+    with paths[2].open("w", newline="") as handle:
+        keys = ["case", "quantity", "ours", "thesis", "relative_difference", "letters", "mbs_value",
+                "kinetostatic_value", "mbs_amplitude"]
+        writer = csv.DictWriter(handle, keys, extrasaction="ignore", lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(out["table14"])
+    return paths

@@ -1,0 +1,418 @@
+"""The equivalent torsional model (thesis 2.4, eqs. 19-25): a chain of inertias, its eigen-analysis and
+its harmonic solve.
+
+The chain, from the load side: an optional flywheel inertia (only when ``Flywheel.stiffness_nm_per_rad``
+is given; otherwise the flywheel is lumped onto crank 1), then one inertia per crank, crank 1 next to the
+flywheel. Neighbouring inertias are joined by a shaft section (stiffness ``c_s``, RELATIVE damper ``b_s``
+in parallel); every inertia may carry an ABSOLUTE damper ``d_j`` to the block. Coordinates ``phi_j`` are
+the torsional deflections [rad] from the rigid rotation at the nominal speed, positive in the direction of
+rotation.
+
+Sign of a section moment (one rule for the whole package): section ``s`` joins inertia ``s`` (load side)
+and ``s + 1``, and carries ``T_s = c_s (phi_{s+1} - phi_s) + b_s (phi'_{s+1} - phi'_s)``: positive when it
+transmits driving torque towards the flywheel / load. In steady state the section between crank 1 and
+crank 2 therefore carries ``+sum of the mean crank moments of cranks 2..n``.
+
+Crank inertia (``inertia_model``; the rotating mass ``m_rot`` at the pin radius ``r``, and the oscillating
+mass ``m_osc``, are those of :class:`~engines.description.cranktrain.Cranktrain`):
+
+============  ===========================================================================================
+frahme        ``J + r^2 (m_rot + m_osc / 2)`` (Frahme, eq. 21)
+exact_mean    ``J + m_rot r^2 + m_osc mean(u'^2)``: the mean over a revolution of the exact inertia (eq. 20),
+              ``m_osc r^2 (1/2 + lam^2/8)`` to O(lam^4), computed from the kinematics (pin offset included)
+crank_only    ``J``: the crank's own inertia (what V-Engine uses without Frahme)
+============  ===========================================================================================
+
+Everything is SI; arrays are 0-based (crank 1 is index 0 of the crank arrays).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from engines.description.constants import INERTIA_MODELS
+from engines.description.cranktrain import Cranktrain
+from engines.kinetostatic.kinematics import slider_crank
+
+RIGID_BODY_TOL = 1e-8  # An undamped eigenvalue w^2 below this fraction of the largest is a rigid-body mode.
+OSCILLATORY_TOL = 1e-9  # A damped eigenvalue with |Im| below this fraction of the largest |lambda| is real.
+RIGID_LAMBDA_TOL = 1e-6  # A damped eigenvalue with |lambda| below this fraction of the largest is rigid-body
+# (the free chain's double zero is defective: rounding splits it into a pair of size sqrt(eps)).
+PIVOT_TOL = 1e-12  # Relative size of a tridiagonal pivot below which the batched dense solve takes over.
+SOLVE_CHUNK = 4096  # Frequencies per block of the batched solve (keeps the temporaries in cache).
+MEAN_INERTIA_POINTS = 720  # Crank angles per revolution for the exact mean inertia (spectrally accurate).
+
+
+def crank_inertia_kgm2(spec: Cranktrain, inertia_model: str = "frahme") -> float:
+    """Constant equivalent inertia of one crank [kg m^2] for ``inertia_model`` (see the module table)."""
+    if inertia_model not in INERTIA_MODELS:
+        raise ValueError(f"inertia_model must be one of {INERTIA_MODELS}, got {inertia_model!r}")
+    g = spec.geometry
+    j = spec.masses.crank_inertia_kgm2
+    r = g.crank_radius_m
+    if inertia_model == "crank_only":
+        return j
+    if inertia_model == "frahme":
+        return j + r * r * (spec.rotating_mass_kg + 0.5 * spec.oscillating_mass_kg)
+    theta = np.arange(MEAN_INERTIA_POINTS) * (2.0 * np.pi / MEAN_INERTIA_POINTS)
+    du = slider_crank(theta, r, g.rod_length_m, g.pin_offset_m).du
+    return j + r * r * spec.rotating_mass_kg + spec.oscillating_mass_kg * float(np.mean(du * du))
+
+
+@dataclass(frozen=True, eq=False)
+class TorsionModel:
+    """A chain of ``n`` inertias joined by ``n - 1`` sections; the matrices of ``M phi'' + C phi' + K phi = eps``.
+
+    Attributes
+    ----------
+    inertia_kgm2 : (n,) inertia of every degree of freedom, load side first
+    stiffness_nm_per_rad : (n - 1,) section stiffnesses
+    relative_damping_nms_per_rad : (n - 1,) section (relative) dampers
+    absolute_damping_nms_per_rad : (n,) dampers to the block (the linearised damping load included)
+    crank_dof : (n_cyl,) index of every crank's inertia in the chain
+    crank_sections : (n_cyl - 1,) index of every crankshaft section (crank k to k + 1) among the sections
+    flywheel_dof : index of a separate flywheel inertia, or None when it is lumped onto crank 1
+    load_dof : the inertia that carries the load (crank 1)
+    names : (n,) label of every degree of freedom
+    """
+
+    inertia_kgm2: np.ndarray
+    stiffness_nm_per_rad: np.ndarray
+    relative_damping_nms_per_rad: np.ndarray
+    absolute_damping_nms_per_rad: np.ndarray
+    crank_dof: np.ndarray
+    crank_sections: np.ndarray
+    flywheel_dof: int | None
+    load_dof: int
+    names: tuple[str, ...]
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.inertia_kgm2)
+
+    @property
+    def n_sections(self) -> int:
+        return self.n_dof - 1
+
+    def M(self) -> np.ndarray:  # noqa: N802 (the matrix names of eq. 22)
+        """Diagonal inertia matrix [kg m^2], (n, n)."""
+        return np.diag(self.inertia_kgm2)
+
+    def K(self) -> np.ndarray:  # noqa: N802
+        """Tridiagonal stiffness matrix [Nm/rad], (n, n); singular (the rigid-body mode)."""
+        return _chain_matrix(self.stiffness_nm_per_rad, np.zeros(self.n_dof))
+
+    def C(self) -> np.ndarray:  # noqa: N802
+        """Damping matrix [Nm s/rad], (n, n): relative dampers on the sections, absolute ones on the diagonal."""
+        return _chain_matrix(self.relative_damping_nms_per_rad, self.absolute_damping_nms_per_rad)
+
+    def solve(self, omega_rad_s: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """Complex amplitudes ``x`` of ``(K + i w C - w^2 M) x = force`` for a batch of frequencies.
+
+        Parameters
+        ----------
+        omega_rad_s : (...) circular frequencies, nonzero (the rigid-body mode makes w = 0 singular)
+        force : (..., n) complex moment amplitudes on every inertia [Nm]
+
+        Returns (..., n) complex deflection amplitudes [rad]; see :meth:`solve_dof_first`.
+        """
+        f = np.asarray(force, dtype=complex)
+        w = np.broadcast_to(np.asarray(omega_rad_s, dtype=float), f.shape[:-1])
+        x = self.solve_dof_first(w.reshape(-1), np.ascontiguousarray(f.reshape(-1, self.n_dof).T))
+        return x.T.reshape(f.shape)
+
+    def solve_dof_first(self, omega_rad_s: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """:meth:`solve` with the inertia axis first: ``omega`` (B,), ``force`` (n, B) -> (n, B).
+
+        The chain is tridiagonal, so the batch is solved by a vectorised Thomas sweep on contiguous rows;
+        entries whose pivots become tiny (undamped resonance of a sub-chain) are solved again by the
+        batched dense LU with partial pivoting.
+        """
+        w = np.asarray(omega_rad_s, dtype=float)
+        force = np.asarray(force, dtype=complex)
+        x = np.empty(force.shape, dtype=complex)
+        k_diag, c_diag = self.K().diagonal()[:, None], self.C().diagonal()[:, None]
+        for start in range(0, max(w.size, 1), SOLVE_CHUNK):
+            part = slice(start, start + SOLVE_CHUNK)
+            x[:, part] = self._solve_block(w[part], force[:, part], k_diag, c_diag)
+        return x
+
+    def _solve_block(self, w, force, k_diag, c_diag) -> np.ndarray:
+        diag = (k_diag - self.inertia_kgm2[:, None] * w * w) + 1j * (c_diag * w)
+        off = -(self.stiffness_nm_per_rad[:, None] + 1j * (self.relative_damping_nms_per_rad[:, None] * w))
+        x, bad = _thomas(diag, off, force)
+        if np.any(bad):
+            wb = w[bad][:, None, None]
+            a = self.K() + 1j * wb * self.C() - wb**2 * self.M()
+            try:
+                x[:, bad] = np.linalg.solve(a, force[:, bad].T[..., None])[..., 0].T
+            except np.linalg.LinAlgError:  # undamped and exactly at a natural frequency: no steady state
+                x[:, bad] = np.nan
+        return x
+
+    def section_moments(self, omega_rad_s: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """Complex section moments ``(c_s + i w b_s)(x_{s+1} - x_s)`` [Nm], (..., n - 1), of amplitudes (..., n)."""
+        w = np.asarray(omega_rad_s, dtype=float)[..., None]
+        return (self.stiffness_nm_per_rad + 1j * w * self.relative_damping_nms_per_rad) * np.diff(x, axis=-1)
+
+    def static_section_moments(self, mean_moment_nm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Order-0 section moments [Nm], (..., n - 1), and the rigid-body acceleration [rad/s^2], (...).
+
+        ``mean_moment_nm`` (..., n) is the constant moment on every inertia (the mean crank moments and the
+        load). The rigid-body mode makes ``K`` singular, so the static problem is solved by equilibrium of
+        the part of the chain beyond each section, d'Alembert moments ``-J_j alpha`` included:
+        ``T_s = sum_{j > s} (m_j - J_j alpha)``, ``alpha = sum m / sum J`` (0 when the load balances).
+        Absolute dampers act on the vibration only: their drag ``d w`` is not part of the static moments.
+        """
+        m = np.asarray(mean_moment_nm, dtype=float)
+        alpha = m.sum(axis=-1) / self.inertia_kgm2.sum()
+        net = m - self.inertia_kgm2 * np.asarray(alpha)[..., None]
+        beyond = np.flip(np.cumsum(np.flip(net, axis=-1), axis=-1), axis=-1)
+        return beyond[..., 1:], alpha
+
+
+def _chain_matrix(section: np.ndarray, ground: np.ndarray) -> np.ndarray:
+    n = len(ground)
+    a = np.diag(np.asarray(ground, dtype=float))
+    for s, v in enumerate(section):
+        a[s, s] += v
+        a[s + 1, s + 1] += v
+        a[s, s + 1] -= v
+        a[s + 1, s] -= v
+    return a.reshape(n, n)
+
+
+def _thomas(diag: np.ndarray, off: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Batched symmetric tridiagonal solve, the inertia axis first: diag (n, B), off (n - 1, B), rhs (n, B).
+
+    Returns ``(x, bad)``: x (n, B) and the mask (B,) of entries with a pivot below PIVOT_TOL (relative).
+    """
+    n = diag.shape[0]
+    scale = np.abs(diag).max(axis=0) + 1e-300
+    cp = np.empty(off.shape, dtype=complex)
+    bp = np.empty(rhs.shape, dtype=complex)
+    bad = np.zeros(diag.shape[1:], dtype=bool)
+    for i in range(n):
+        pivot = diag[i] if i == 0 else diag[i] - off[i - 1] * cp[i - 1]
+        small = np.abs(pivot) < PIVOT_TOL * scale
+        if small.any():
+            bad |= small
+            pivot = np.where(small, 1.0, pivot)
+        inv = 1.0 / pivot
+        if i < n - 1:
+            cp[i] = off[i] * inv
+        bp[i] = (rhs[i] if i == 0 else rhs[i] - off[i - 1] * bp[i - 1]) * inv
+    x = bp
+    for i in range(n - 2, -1, -1):
+        x[i] -= cp[i] * x[i + 1]
+    return x, bad
+
+
+def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> TorsionModel:
+    """The equivalent torsional chain of a cranktrain.
+
+    The flywheel is lumped onto crank 1, or is its own inertia behind a section of
+    ``Flywheel.stiffness_nm_per_rad`` (no relative damper on that section). A load of kind ``damping``
+    (``M_L = b w``) is linearised about the nominal speed: its mean ``b w`` is a constant load, its
+    fluctuating part an absolute damper ``b`` on crank 1 (added to the crankshaft's absolute damper there).
+    """
+    n_cyl = spec.n_cylinders
+    shaft = spec.crankshaft
+    j_crank = crank_inertia_kgm2(spec, inertia_model)
+    crank_j = np.full(n_cyl, j_crank)
+    absolute = np.array(shaft.absolute_damping_nms_per_rad, dtype=float)
+    if spec.load.kind == "damping":
+        absolute[0] += spec.load.coefficient_nms_per_rad
+    stiff = np.array(shaft.stiffness_nm_per_rad, dtype=float)
+    rel = np.array(shaft.relative_damping_nms_per_rad, dtype=float)
+    crank_names = tuple(f"crank {k + 1}" for k in range(n_cyl))
+    fw = spec.flywheel
+    if fw.stiffness_nm_per_rad is None:
+        crank_j[0] += fw.inertia_kgm2
+        return TorsionModel(crank_j, stiff, rel, absolute, np.arange(n_cyl), np.arange(n_cyl - 1),
+                            None, 0, crank_names)
+    return TorsionModel(
+        inertia_kgm2=np.concatenate([[fw.inertia_kgm2], crank_j]),
+        stiffness_nm_per_rad=np.concatenate([[fw.stiffness_nm_per_rad], stiff]),
+        relative_damping_nms_per_rad=np.concatenate([[0.0], rel]),
+        absolute_damping_nms_per_rad=np.concatenate([[0.0], absolute]),
+        crank_dof=np.arange(1, n_cyl + 1),
+        crank_sections=np.arange(1, n_cyl),
+        flywheel_dof=0,
+        load_dof=1,
+        names=("flywheel", *crank_names),
+    )
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Undamped and damped modes of a chain.
+
+    natural_frequencies_hz : (m,) undamped elastic natural frequencies, ascending (rigid-body mode left out)
+    mode_shapes : (m, n) their shapes, normalised to max |x| = 1 with the largest entry +1
+    rigid_body_modes : number of (near) zero-frequency modes left out (1 for a free chain)
+    rigid_body_shape : (n,) shape of the rigid-body mode (uniform for a free chain), max |x| = 1
+    damped_eigenvalues : (p,) complex eigenvalues with Im > 0 of the state-space system, by |lambda|
+    damped_natural_frequencies_hz : (p,) ``|lambda| / 2 pi``
+    damped_frequencies_hz : (p,) ``Im(lambda) / 2 pi``
+    damping_ratios : (p,) ``-Re(lambda) / |lambda|``
+    damped_mode_shapes : (p, n) complex shapes, normalised to the entry of largest modulus = 1
+    """
+
+    natural_frequencies_hz: np.ndarray
+    mode_shapes: np.ndarray
+    rigid_body_modes: int
+    rigid_body_shape: np.ndarray
+    damped_eigenvalues: np.ndarray
+    damped_natural_frequencies_hz: np.ndarray
+    damped_frequencies_hz: np.ndarray
+    damping_ratios: np.ndarray
+    damped_mode_shapes: np.ndarray
+
+
+def _normalise(shapes: np.ndarray) -> np.ndarray:
+    """Rows scaled so that the entry of largest modulus is +1."""
+    idx = np.argmax(np.abs(shapes), axis=1)
+    peak = shapes[np.arange(len(shapes)), idx]
+    return shapes / peak[:, None]
+
+
+def modes(model: TorsionModel) -> Modes:
+    """Undamped modes (``scipy.linalg.eigh(K, M)``) and damped complex modes (state-space eigenvalues)."""
+    n = model.n_dof
+    k, m, c = model.K(), model.M(), model.C()
+    w2, vec = scipy.linalg.eigh(k, m)
+    w2 = np.where(np.abs(w2) < RIGID_BODY_TOL * max(np.abs(w2).max(), 1e-300), 0.0, w2)
+    rigid = w2 <= 0.0
+    shapes = _normalise(vec.T)
+    rigid_shape = shapes[np.argmax(rigid)] if rigid.any() else np.zeros(n)
+    elastic = ~rigid
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, n:] = np.eye(n)
+    m_inv = 1.0 / model.inertia_kgm2
+    a[n:, :n] = -m_inv[:, None] * k
+    a[n:, n:] = -m_inv[:, None] * c
+    lam, svec = scipy.linalg.eig(a)
+    big = max(np.abs(lam).max(), 1e-300)
+    keep = (lam.imag > OSCILLATORY_TOL * big) & (np.abs(lam) > RIGID_LAMBDA_TOL * big)
+    order = np.argsort(np.abs(lam[keep]))
+    lam_osc = lam[keep][order]
+    damped_shapes = _normalise(svec[:n, keep][:, order].T) if lam_osc.size else np.zeros((0, n), complex)
+    return Modes(
+        natural_frequencies_hz=np.sqrt(w2[elastic]) / (2.0 * np.pi),
+        mode_shapes=shapes[elastic],
+        rigid_body_modes=int(rigid.sum()),
+        rigid_body_shape=rigid_shape,
+        damped_eigenvalues=lam_osc,
+        damped_natural_frequencies_hz=np.abs(lam_osc) / (2.0 * np.pi),
+        damped_frequencies_hz=lam_osc.imag / (2.0 * np.pi),
+        damping_ratios=-lam_osc.real / np.abs(lam_osc),
+        damped_mode_shapes=damped_shapes,
+    )
+
+
+def cycle_spectrum(signal: np.ndarray, harmonics: int) -> np.ndarray:
+    """One-sided Fourier coefficients of signals sampled uniformly over one cycle (last axis, from angle 0).
+
+    Returns (..., harmonics + 1) complex ``X`` with ``x(a) = Re(sum_n X_n exp(i n 2 pi a / cycle))``:
+    ``X_0`` is the mean, ``|X_n|`` the amplitude of harmonic n. SpecError-free: the caller checks that
+    ``harmonics`` stays below the Nyquist limit of the grid.
+    """
+    x = np.asarray(signal, dtype=float)
+    n = x.shape[-1]
+    spec = np.fft.rfft(x, axis=-1)[..., :harmonics + 1] * (2.0 / n)
+    spec[..., 0] *= 0.5
+    return spec
+
+
+def synthesise(spectrum: np.ndarray, samples: int) -> np.ndarray:
+    """Inverse of :func:`cycle_spectrum`: (..., H + 1) coefficients to (..., samples) values over one cycle."""
+    h = spectrum.shape[-1] - 1
+    if samples // 2 <= h:
+        raise ValueError(f"samples ({samples}) must exceed twice the highest harmonic ({h})")
+    scaled = spectrum * (0.5 * samples)
+    scaled[..., 0] *= 2.0
+    return np.fft.irfft(scaled, n=samples, axis=-1)  # zero-pads the harmonics above H
+
+
+def load_moment_nm(spec: Cranktrain, mean_crank_moments_nm: np.ndarray, speed_rpm: float) -> np.ndarray:
+    """Constant load moment on crank 1 [Nm] (against the rotation), one per speed, from the load kind.
+
+    ``mean_gas``: the sum of the mean crank moments (steady state); ``constant``: ``moment_nm``;
+    ``damping``: ``b w`` at the speed (its fluctuating part is the absolute damper of
+    :func:`equivalent_model`); ``none``: 0.
+    """
+    load = spec.load
+    total = np.asarray(mean_crank_moments_nm, dtype=float).sum(axis=-1)
+    if load.kind == "mean_gas":
+        return total
+    if load.kind == "constant":
+        return np.full(total.shape, load.moment_nm)
+    if load.kind == "damping":
+        return load.coefficient_nms_per_rad * np.asarray(speed_rpm, dtype=float) * np.pi / 30.0 + 0.0 * total
+    return np.zeros(total.shape)
+
+
+@dataclass(frozen=True)
+class Response:
+    """Steady-state response in one-sided Fourier coefficients (see :func:`cycle_spectrum`), harmonics 0..H.
+
+    Arrays put the inertia or section first, then the speed, then the harmonic, so that one section's row
+    over all speeds is contiguous:
+
+    deflection : (n, S, H + 1) deflection of every inertia [rad] (order 0: static, the first inertia at 0)
+    section_moment : (n - 1, S, H + 1) section moments [Nm]
+    twist : (n - 1, S, H + 1) ``phi_{s+1} - phi_s`` [rad]
+    harmonic_omega_rad_s : (S, H + 1) circular frequency of every harmonic
+    acceleration_rad_s2 : (S,) rigid-body acceleration left by an unbalanced load (0 in steady state)
+    """
+
+    deflection: np.ndarray
+    section_moment: np.ndarray
+    twist: np.ndarray
+    harmonic_omega_rad_s: np.ndarray
+    acceleration_rad_s2: np.ndarray
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """(n, S, H + 1) rate of the deflection [rad/s] (order 0: 0)."""
+        return 1j * self.harmonic_omega_rad_s * self.deflection
+
+
+def forced_response(model: TorsionModel, cycle_omega_rad_s, crank_spectrum: np.ndarray, load_nm,
+                    static_moments: bool = True) -> Response:
+    """Steady-state response to the crank-moment spectra at a batch of speeds, all harmonics in one solve.
+
+    Parameters
+    ----------
+    model : the chain
+    cycle_omega_rad_s : (S,) base circular frequency of the working cycle (crank speed times 360 / cycle_deg);
+        harmonic n has the frequency ``n * cycle_omega``
+    crank_spectrum : (S, n_cyl, H + 1) coefficients of the crank moments (:func:`cycle_spectrum`)
+    load_nm : (S,) constant load moment on the load inertia, against the rotation
+    static_moments : include order 0 (the static section moments) or drop it (V-Engine, thesis 5.4.2)
+    """
+    omega = np.atleast_1d(np.asarray(cycle_omega_rad_s, dtype=float))
+    eps = np.asarray(crank_spectrum, dtype=complex)
+    if eps.ndim == 2:
+        eps = eps[None]
+    n_speed, _, h1 = eps.shape
+    n = model.n_dof
+    w_n = omega[:, None] * np.arange(h1)  # (S, H + 1)
+    force = np.zeros((n, n_speed, h1 - 1), dtype=complex)
+    force[model.crank_dof] = np.moveaxis(eps[:, :, 1:], 1, 0)
+    x = np.zeros((n, n_speed, h1), dtype=complex)
+    x[:, :, 1:] = model.solve_dof_first(w_n[:, 1:].reshape(-1), force.reshape(n, -1)).reshape(n, n_speed, h1 - 1)
+    mean = eps[:, :, 0].real.copy()
+    if model.flywheel_dof is not None:
+        mean = np.insert(mean, model.flywheel_dof, 0.0, axis=1)
+    mean[:, model.load_dof] -= np.broadcast_to(np.asarray(load_nm, dtype=float), (n_speed,))
+    static, alpha = model.static_section_moments(mean)
+    if static_moments and n > 1:
+        x[1:, :, 0] = np.cumsum(static.T / model.stiffness_nm_per_rad[:, None], axis=0)
+    twist = x[1:] - x[:-1]
+    moments = twist * model.stiffness_nm_per_rad[:, None, None]
+    moments[:, :, 1:] += twist[:, :, 1:] * (1j * w_n[:, 1:]) * model.relative_damping_nms_per_rad[:, None, None]
+    return Response(deflection=x, section_moment=moments, twist=twist, harmonic_omega_rad_s=w_n,
+                    acceleration_rad_s2=alpha)

@@ -1,0 +1,185 @@
+"""Forced torsional response at one speed in the frequency domain (thesis 2.4, 5.4.2-5.4.3).
+
+The kinetostatic crank moments (constant speed) over one working cycle are transformed by a DFT up to
+``harmonics`` (harmonic n of the cycle is crankshaft order n/2 of a four-stroke engine, order n of a
+two-stroke one), each harmonic is solved directly,
+``(K + i n Omega C - (n Omega)^2 M) x_n = eps_n``, and the twist, crank speeds and section moments are
+synthesised over the cycle. Order 0 is solved by equilibrium (:meth:`TorsionModel.static_section_moments`),
+never through the singular ``K``. Signs: see :mod:`engines.torsion.chain` (a section moment is positive when it
+transmits driving torque towards the flywheel).
+
+Result names (the contract):
+
+- scalars ``natural_frequencies_hz`` (ascending, rigid-body mode left out), ``mode_shapes`` (one list per
+  mode, one entry per inertia of ``dof_names``), ``damping_ratios`` and ``damped_frequencies_hz`` (of the
+  oscillatory damped modes, by natural frequency), ``section_moment_mean_nm``,
+  ``section_moment_amplitude_nm`` (half peak-to-peak), ``twist_mean_rad``, ``twist_amplitude_rad``
+  (lists per crankshaft section), ``dominant_orders`` (per section: the largest orders,
+  ``[{"order", "amplitude_nm"}]``), ``inertias_kgm2``, ``load_moment_nm``, ``shaft_acceleration_rad_s2``.
+- series ``shaft_deg``, ``section_moment_nm`` and ``twist_rad`` (one array per crankshaft section),
+  ``omega_rad_s`` (speed of crank 1), ``crank_speed_rad_s`` (one array per crank); with a separate
+  flywheel also ``flywheel_section_moment_nm`` and ``flywheel_speed_rad_s``.
+- cylinders: ``crank_moment_nm`` (the excitation) and ``deflection_rad`` of every crank.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engines.core.results import ModelResult
+from engines.description import checks
+from engines.description.constants import MAX_HARMONICS, STATIC_MOMENTS
+from engines.description.cranktrain import Cranktrain
+from engines.description.errors import SpecError
+from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg
+from engines.torsion.chain import (
+    INERTIA_MODELS,
+    cycle_spectrum,
+    equivalent_model,
+    forced_response,
+    load_moment_nm,
+    modes,
+    synthesise,
+)
+
+DOMINANT_COUNT = 5  # Orders reported per section in dominant_orders.
+BALANCE_TOL = 1e-4  # Relative unbalance of load and mean moments above which a warning is issued.
+
+
+def resolve_inertia_model(frahme: bool, inertia_model: str | None) -> str:
+    """The inertia model from the two options: ``inertia_model`` if given, else frahme / crank_only."""
+    checks.boolean("frahme", frahme)
+    if inertia_model is None:
+        return "frahme" if frahme else "crank_only"
+    checks.choice("inertia_model", inertia_model, INERTIA_MODELS)
+    if not frahme and inertia_model == "frahme":
+        raise SpecError("inertia_model", "'frahme' contradicts frahme=false; give one of the two")
+    return inertia_model
+
+
+@dataclass(frozen=True)
+class FrequencyOptions:
+    """Options of the frequency-domain model at the nominal speed.
+
+    harmonics : highest harmonic of the working cycle (default 50: order 25 of a four-stroke engine)
+    frahme : Frahme's approximation of the crank inertia (eq. 21); false: the crank inertia alone
+    inertia_model : "frahme", "exact_mean" or "crank_only"; overrides ``frahme`` when given
+    static_moments : "include" the order-0 section moments (default) or "exclude" them (V-Engine)
+    step_deg : shaft-angle step of the excitation grid and of the synthesised series (must divide the cycle)
+    """
+
+    harmonics: int = 50
+    frahme: bool = True
+    inertia_model: str | None = None
+    static_moments: str = "include"
+    step_deg: float = 0.5
+
+    def __post_init__(self):
+        checks.integer("harmonics", self.harmonics, 1, MAX_HARMONICS)
+        resolve_inertia_model(self.frahme, self.inertia_model)
+        checks.choice("static_moments", self.static_moments, STATIC_MOMENTS)
+        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
+
+    @property
+    def resolved_inertia_model(self) -> str:
+        return resolve_inertia_model(self.frahme, self.inertia_model)
+
+
+def check_harmonics(harmonics: int, samples: int) -> None:
+    """SpecError unless the excitation grid resolves ``harmonics`` (below its Nyquist limit)."""
+    if 2 * harmonics >= samples:
+        raise SpecError("options.harmonics", f"must be below {samples // 2} for a grid of {samples} angles"
+                                             f" (refine options.step_deg), got {harmonics}")
+
+
+def order_of_harmonic(spec: Cranktrain) -> float:
+    """Crankshaft order (per revolution) of harmonic 1 of the working cycle: 0.5 four-stroke, 1 two-stroke."""
+    return 360.0 / spec.cycle_deg
+
+
+def dominant_orders(spec: Cranktrain, amplitudes: np.ndarray, count: int = DOMINANT_COUNT) -> list[list[dict]]:
+    """Per section the ``count`` largest harmonics (order >= 1 of the cycle) of (n_sec, H + 1) amplitudes."""
+    unit = order_of_harmonic(spec)
+    out = []
+    for row in amplitudes:
+        top = np.argsort(row[1:])[::-1][:count] + 1
+        out.append([{"order": float(n * unit), "amplitude_nm": float(row[n])} for n in top])
+    return out
+
+
+def unbalance_warning(load_nm: float, mean_total_nm: float, alpha: float) -> list[str]:
+    """A warning when the load does not balance the mean crank moments (no steady state)."""
+    if abs(mean_total_nm - load_nm) <= BALANCE_TOL * max(abs(mean_total_nm), abs(load_nm), 1.0):
+        return []
+    return [f"the load ({load_nm:.6g} Nm) does not balance the mean crank moments ({mean_total_nm:.6g} Nm):"
+            f" the shaft accelerates at {alpha:.6g} rad/s^2; order 0 includes the d'Alembert moments and the"
+            " periodic response is taken about the nominal speed"]
+
+
+def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, progress=None) -> ModelResult:
+    """Forced torsional response at ``spec.speed_rpm``; returns a :class:`~engines.core.results.ModelResult`."""
+    options = options or FrequencyOptions()
+    shaft_deg = shaft_grid_deg(spec, options.step_deg)
+    samples = len(shaft_deg)
+    check_harmonics(options.harmonics, samples)
+    inertia_model = options.resolved_inertia_model
+    model = equivalent_model(spec, inertia_model)
+    if progress is not None and progress(0.0, "kinetostatic excitation") is False:
+        return ModelResult(model="frequency", spec=spec, status="cancelled", message="cancelled by the caller")
+
+    moments = crank_moments_nm(spec, shaft_deg)
+    eps = cycle_spectrum(moments, options.harmonics)
+    load = float(load_moment_nm(spec, eps[:, 0].real, spec.speed_rpm))
+    cycle_omega = spec.omega_rad_s * order_of_harmonic(spec)
+    include = options.static_moments == "include"
+    resp = forced_response(model, cycle_omega, eps, load, static_moments=include)
+    md = modes(model)
+
+    sec = model.crank_sections
+    moment_series = synthesise(resp.section_moment[:, 0], samples)
+    twist_series = synthesise(resp.twist[:, 0], samples)
+    speed_series = spec.omega_rad_s + synthesise(resp.velocity[:, 0], samples)
+    deflection_series = synthesise(resp.deflection[:, 0], samples)
+    amplitude = 0.5 * (moment_series.max(axis=1) - moment_series.min(axis=1))
+    twist_amplitude = 0.5 * (twist_series.max(axis=1) - twist_series.min(axis=1))
+    alpha = float(resp.acceleration_rad_s2[0])
+
+    scalars = {
+        "speed_rpm": spec.speed_rpm,
+        "harmonics": options.harmonics,
+        "inertia_model": inertia_model,
+        "static_moments": options.static_moments,
+        "dof_names": list(model.names),
+        "inertias_kgm2": model.inertia_kgm2.tolist(),
+        "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
+        "mode_shapes": md.mode_shapes.tolist(),
+        "damped_frequencies_hz": md.damped_frequencies_hz.tolist(),
+        "damping_ratios": md.damping_ratios.tolist(),
+        "load_moment_nm": load,
+        "shaft_acceleration_rad_s2": alpha,
+        "section_moment_mean_nm": resp.section_moment[sec, 0, 0].real.tolist(),
+        "section_moment_amplitude_nm": amplitude[sec].tolist(),
+        "twist_mean_rad": resp.twist[sec, 0, 0].real.tolist(),
+        "twist_amplitude_rad": twist_amplitude[sec].tolist(),
+        "dominant_orders": dominant_orders(spec, np.abs(resp.section_moment[sec, 0])),
+    }
+    series = {
+        "shaft_deg": shaft_deg,
+        "section_moment_nm": [moment_series[s] for s in sec],
+        "twist_rad": [twist_series[s] for s in sec],
+        "omega_rad_s": speed_series[model.load_dof],
+        "crank_speed_rad_s": [speed_series[d] for d in model.crank_dof],
+    }
+    if model.flywheel_dof is not None:
+        scalars["flywheel_section_moment_mean_nm"] = float(resp.section_moment[0, 0, 0].real)
+        scalars["flywheel_section_moment_amplitude_nm"] = float(amplitude[0])
+        series["flywheel_section_moment_nm"] = moment_series[0]
+        series["flywheel_speed_rad_s"] = speed_series[model.flywheel_dof]
+    cylinders = [{"crank_moment_nm": moments[k], "deflection_rad": deflection_series[d]}
+                 for k, d in enumerate(model.crank_dof)]
+    warnings = unbalance_warning(load, float(eps[:, 0].real.sum()), alpha)
+    if len(md.damping_ratios) != len(md.natural_frequencies_hz):
+        warnings.append(f"{len(md.natural_frequencies_hz) - len(md.damping_ratios)} mode(s) are overdamped:"
+                        " damping_ratios lists the oscillatory modes only")
+    return ModelResult(model="frequency", spec=spec, scalars=scalars, series=series, cylinders=cylinders,
+                       warnings=warnings)
