@@ -1,7 +1,8 @@
-"""Result export: the series of a result JSON as a CSV table."""
+"""Result export: the series of a result JSON as a CSV table (cells neutralised, :mod:`engines.core.csvsafe`)."""
 
-import csv
 import io
+
+from engines.core import csvsafe
 
 
 def _flatten(series: dict, prefix: str = ""):
@@ -54,13 +55,13 @@ def result_csv(result: dict) -> str:
     table = rows_table(result)
     if table is not None:
         out = io.StringIO()
-        writer = csv.writer(out, lineterminator="\n")
+        writer = csvsafe.writer(out, lineterminator="\n")
         writer.writerow(table[0])
         writer.writerows(table[1])
         return out.getvalue()
     columns = series_columns(result)
     out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
+    writer = csvsafe.writer(out, lineterminator="\n")
     writer.writerow(columns)
     writer.writerows(zip(*columns.values(), strict=True))
     return out.getvalue()

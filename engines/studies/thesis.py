@@ -515,6 +515,8 @@ def write_outputs(out: dict, directory: Path) -> list[Path]:
     """study.json, summary.txt and table14.csv in ``directory``."""
     import csv
 
+    from engines.core.csvsafe import safe_row
+
     directory.mkdir(parents=True, exist_ok=True)
     paths = [directory / "study.json", directory / "summary.txt", directory / "table14.csv"]
     paths[0].write_text(json.dumps(out, indent=1, default=float) + "\n")
@@ -524,5 +526,5 @@ def write_outputs(out: dict, directory: Path) -> list[Path]:
                 "kinetostatic_value", "mbs_amplitude"]
         writer = csv.DictWriter(handle, keys, extrasaction="ignore", lineterminator="\n")
         writer.writeheader()
-        writer.writerows(out["table14"])
+        writer.writerows(safe_row(row) for row in out["table14"])
     return paths

@@ -1,0 +1,46 @@
+"""CSV cells that a spreadsheet shows and never evaluates (formula injection, OWASP's rule).
+
+A text cell starting with ``=``, ``+``, ``-``, ``@``, a tab or a carriage return is read as a formula
+by Excel, LibreOffice and Google Sheets; it gets a leading single quote. Numbers stay numbers: int and
+float cells, and text that is a plain decimal number (``-1.5``, ``+2e3``), are written unchanged.
+Every CSV the project writes goes through :func:`writer` or :func:`safe_row`.
+"""
+
+import csv
+import re
+
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")  # First characters that make a spreadsheet evaluate a cell.
+PLAIN_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # Text a spreadsheet reads as a number.
+
+
+def safe_cell(value):
+    """``value``, or ``"'" + value`` for text that a spreadsheet would evaluate."""
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS) and not PLAIN_NUMBER.fullmatch(value):
+        return "'" + value
+    return value
+
+
+def safe_row(row):
+    """A row (list or dict) with every cell (and dict key) passed through :func:`safe_cell`."""
+    if isinstance(row, dict):
+        return {safe_cell(k): safe_cell(v) for k, v in row.items()}
+    return [safe_cell(v) for v in row]
+
+
+class _SafeWriter:
+    """``csv.writer`` whose rows are neutralised cell by cell."""
+
+    def __init__(self, handle, **kwargs):
+        self._writer = csv.writer(handle, **kwargs)
+
+    def writerow(self, row):
+        return self._writer.writerow(safe_row(row))
+
+    def writerows(self, rows):
+        for row in rows:
+            self.writerow(row)
+
+
+def writer(handle, **kwargs) -> _SafeWriter:
+    """A ``csv.writer`` on ``handle`` (same keyword arguments) that writes only inert cells."""
+    return _SafeWriter(handle, **kwargs)
