@@ -20,6 +20,7 @@ module                   job
 ``integrator.py``        ``simulate``: the integrator contract, path choice, fixed/adaptive loop
 ``compiled.py``          the same scheme as one numba-compiled loop (fast path)
 ``batch.py``             ``simulate_batch``: many variants of one model, compiled and parallel
+                         (a loop over the numpy path without numba)
 ``results.py``           ``SimulationResult``, ``JointReaction``, ``SolverStatistics``
 =======================  =========================================================================
 """

@@ -8,10 +8,15 @@ Methods (``path``):
 ``compiled``   ``compiled.py``: the same scheme inside one numba loop (fixed step; no Python
                user functions — the built-in laws ``Ramp`` and ``Fourier`` run compiled);
                progress callback between chunks of steps
-``auto``       ``compiled`` when numba is installed, the step is fixed and the model has no
-               Python user functions; otherwise ``numpy``. ``result.path`` and ``result.path_note`` say
-               which ran and why.
+``auto``       ``compiled`` when numba is installed and not switched off, the step is fixed and the
+               model has no Python user functions; otherwise ``numpy``. ``result.path`` and
+               ``result.path_note`` say which ran and why.
 =============  ==============================================================================
+
+numba is an optional accelerator: this module alone decides whether the compiled path runs
+(``numba_available``, ``choose_path``) and alone imports ``compiled.py`` (``compiled_module``), so
+``engines.mbs`` imports and runs without numba. ``CRANKSIM_NUMBA=0`` in the environment (read at
+every path choice) makes it behave as if numba were not installed.
 
 Contract
 --------
@@ -46,37 +51,38 @@ Contract
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import math
+import os
 
 import numpy as np
 
 from .constants import (
-    CODE_MESSAGES,
-    CODE_SUCCESS,
     NEWTON_RTOL,
+    NUMBA_OFF_VALUES,
+    NUMBA_SWITCH,
     PATH_COMPILED,
     PATH_NUMPY,
     PATHS,
     STATUS_CANCELLED,
     STATUS_FAILED,
     STATUS_SUCCESS,
+    TIME_EPS,
 )
 from .generalized_alpha import (
     GeneralizedAlphaStepper,
     SingularSystemError,
     consistent_initial_state,
     consistent_rows,
+    fixed_steps,
 )
-from .results import SimulationResult, SolverStatistics
+from .results import SimulationResult, SolverStatistics, failed_at_start, generalized_reactions
 from .system import Assembly, MultibodySystem
 
 SAFETY = 0.9  # Safety factor of the adaptive step-size controller.
 MIN_FACTOR = 0.2  # Smallest ratio of new to old step size.
 MAX_FACTOR = 2.0  # Largest ratio of new to old step size (generalized-alpha dislikes big jumps).
-PROGRESS_CHUNK = 2000  # Most steps between progress callbacks on the compiled path ...
-PROGRESS_CALLS = 50  # ... which calls progress at least this often per run (chunks of >= MIN_CHUNK steps).
-MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
-TIME_EPS = 1e-12  # Relative slack when comparing times.
 
 
 def _check_positive(name, value):
@@ -86,13 +92,26 @@ def _check_positive(name, value):
     return value
 
 
+def numba_switched_off() -> bool:
+    """True if the environment switch ``CRANKSIM_NUMBA`` says no (read at every call)."""
+    return os.environ.get(NUMBA_SWITCH, "").strip().lower() in NUMBA_OFF_VALUES
+
+
 def numba_available() -> bool:
-    """True if the compiled path can run."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    """True if the compiled path can run: numba is installed (found, not imported) and not switched off."""
+    return not numba_switched_off() and importlib.util.find_spec("numba") is not None
+
+
+def _numba_missing_reason():
+    return f"numba is switched off ({NUMBA_SWITCH}=0)" if numba_switched_off() else "numba is not installed"
+
+
+def compiled_module():
+    """The module ``compiled`` (importing it imports numba); ValueError if numba is not available.
+    The only place that imports it: the compiled path is optional."""
+    if not numba_available():
+        raise ValueError(f"the compiled path cannot run: {_numba_missing_reason()}")
+    return importlib.import_module(".compiled", __package__)
 
 
 def choose_path(assembly, path, adaptive, project_velocities=False):
@@ -101,7 +120,7 @@ def choose_path(assembly, path, adaptive, project_velocities=False):
         raise ValueError(f"path must be one of {PATHS}, got {path!r}")
     reasons = []
     if not numba_available():
-        reasons.append("numba is not installed")
+        reasons.append(_numba_missing_reason())
     if adaptive:
         reasons.append("adaptive step runs on the numpy path")
     if project_velocities:
@@ -208,14 +227,12 @@ def simulate(
     try:
         state0 = consistent_initial_state(assembly, t_start)
     except SingularSystemError:
-        return _failed_at_start(assembly, t_start, "initial index-1 system is singular", run_path, note)
+        return failed_at_start(assembly, t_start, "initial index-1 system is singular", run_path, note)
     except ValueError as exc:
-        return _failed_at_start(assembly, t_start, str(exc), run_path, note)
+        return failed_at_start(assembly, t_start, str(exc), run_path, note)
 
     if run_path == PATH_COMPILED:
-        from .compiled import run_compiled
-
-        result = run_compiled(
+        result = compiled_module().run_compiled(
             assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
             store_every, progress, note,
         )
@@ -225,6 +242,7 @@ def simulate(
             error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
             project_velocities,
         )
+        result.reaction_kernel = _reactions
     if recover_multipliers:
         recover(result)
     return result
@@ -233,33 +251,24 @@ def simulate(
 def recover(result: SimulationResult) -> SimulationResult:
     """Replace ``v, a, lam`` of the rows of ``result`` in place by the consistent index-1 values
     (contract rule 4), on the path that produced it; returns the result."""
-    if result.path == PATH_COMPILED:
-        from .compiled import compiled_consistent_rows as rows
-    else:
-        rows = consistent_rows
+    compiled = result.path == PATH_COMPILED and numba_available()
+    rows = compiled_module().compiled_consistent_rows if compiled else consistent_rows
     result.v, result.a, result.lam = rows(result.assembly, result.t, result.q, result.v)
     result._reactions = None
     return result
 
 
-def _failed_at_start(assembly, t0, reason, path, note):
-    n, m = assembly.n, assembly.m
-    row = np.full((1, n), np.nan)
-    return SimulationResult(
-        t=np.array([t0]), q=assembly.q0[None, :].copy(), v=assembly.v0[None, :].copy(), a=row,
-        lam=np.full((1, m), np.nan), status=STATUS_FAILED, message=f"failed at t = {t0:.9g} s: {reason}",
-        path=path, path_note=note, assembly=assembly,
-    )
+def _reactions(assembly, q, lam):
+    """Reactions of a numpy-path result: compiled when numba is available (long results), else numpy."""
+    if numba_available():
+        return compiled_module().compiled_reactions(assembly, q, lam)
+    return generalized_reactions(assembly, q, lam)
 
 
 def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol, err_atol, err_rtol,
                min_step, max_step, reuse, store_every, progress, note, project):
     span = t_end - t0
-    if adaptive:
-        h = min(step, max_step)
-    else:
-        nsteps = max(1, math.ceil(span / step * (1.0 - TIME_EPS)))
-        h = span / nsteps
+    h = min(step, max_step) if adaptive else fixed_steps(t0, t_end, step)[1]
     stepper = GeneralizedAlphaStepper(
         assembly, t0, state0, rho_inf, atol, rtol, reuse, h0=h, project_velocities=project
     )
@@ -306,18 +315,4 @@ def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol,
     return SimulationResult(
         t=t, q=q, v=v, a=a, lam=lam.reshape(len(rows), -1), status=status, message=message, stats=stats,
         path=PATH_NUMPY, path_note=note, assembly=assembly,
-    )
-
-
-def _compiled_result(assembly, arrays, code, steps_done, t_fail, stats, note, cancelled_at=None):
-    t, q, v, a, lam = arrays
-    if cancelled_at is not None:
-        status, message = STATUS_CANCELLED, f"cancelled by the progress callback at t = {cancelled_at:.9g} s"
-    elif code == CODE_SUCCESS:
-        status, message = STATUS_SUCCESS, f"reached t_end = {t[-1]:.9g} s in {steps_done} steps"
-    else:
-        status, message = STATUS_FAILED, f"failed at t = {t_fail:.9g} s: {CODE_MESSAGES[code]}"
-    return SimulationResult(
-        t=t, q=q, v=v, a=a, lam=lam, status=status, message=message, stats=stats,
-        path=PATH_COMPILED, path_note=note, assembly=assembly,
     )

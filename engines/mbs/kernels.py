@@ -44,6 +44,7 @@ from .constants import (
     LAW_USER,
 )
 
+
 def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
     """Evaluate one constraint element (see the module docstring for the outputs)."""
     ci = math.cos(qe[2])

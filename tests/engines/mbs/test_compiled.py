@@ -4,12 +4,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-pytest.importorskip("numba")
+from engines.mbs import Fourier, Moment, PointForce, Ramp, TranslationalSpringDamper, simulate
+from engines.mbs.batch import simulate_batch
 
-from engines.mbs import Fourier, Moment, PointForce, Ramp, TranslationalSpringDamper, simulate  # noqa: E402
-from engines.mbs.batch import simulate_batch  # noqa: E402
-
-from .mbs_models import four_bar, slider_crank, two_inertias  # noqa: E402
+from .compiled_path import requires_compiled
+from .mbs_models import four_bar, slider_crank, two_inertias
 
 REV_TIME = 60.0 / 4000.0
 
@@ -35,6 +34,7 @@ def _gas_slider_crank():
     return s
 
 
+@requires_compiled
 @pytest.mark.parametrize("build", [lambda: slider_crank(419.0), _loaded_four_bar, two_inertias, _gas_slider_crank])
 def test_compiled_path_matches_numpy_path(build):
     """Same predictor, Newton test and refresh rules: identical iteration counts, and states equal
@@ -52,6 +52,7 @@ def test_compiled_path_matches_numpy_path(build):
         assert_allclose(b.reaction(name).fy, a.reaction(name).fy, atol=1e-6 * np.abs(a.lam).max())
 
 
+@requires_compiled
 def test_built_in_laws_run_compiled_and_recovery_agrees_with_numpy():
     h = REV_TIME / 400
     a = simulate(_gas_slider_crank(), 100 * h, h, path="numpy", recover_multipliers=True)
@@ -69,6 +70,7 @@ def test_built_in_laws_run_compiled_and_recovery_agrees_with_numpy():
         assert_allclose(x, y, rtol=1e-10, atol=1e-10 * np.abs(y).max())
 
 
+@requires_compiled
 def test_auto_path_choice_and_chunked_progress():
     calls = []
     res = simulate(slider_crank(419.0), 10 * REV_TIME, REV_TIME / 400, progress=lambda t, f: calls.append(f))
@@ -78,11 +80,13 @@ def test_auto_path_choice_and_chunked_progress():
     assert res.status == "cancelled" and res.t[-1] <= 0.5 * 10 * REV_TIME + 1e-12  # progress every 1/50 of the run
 
 
+@requires_compiled
 def test_compiled_failure_is_a_state():
     res = simulate(slider_crank(419.0), 10 * REV_TIME, 0.6 * REV_TIME, path="compiled")
     assert res.status == "failed" and "t = " in res.message
 
 
+@requires_compiled
 def test_batch_matches_single_runs():
     base = slider_crank(419.0).assemble()
     variants = []
@@ -102,6 +106,6 @@ def test_batch_matches_single_runs():
     assert np.all(np.diff(swings) > 0)
 
 
-def test_batch_rejects_different_topologies():
+def test_batch_rejects_different_topologies():  # checked before any path runs
     with pytest.raises(ValueError, match="topology"):
         simulate_batch([slider_crank(419.0), two_inertias()], 1e-3, 1e-4)

@@ -12,6 +12,7 @@ from scipy.optimize import brentq
 
 from engines.mbs import simulate
 
+from .compiled_path import requires_compiled
 from .mbs_models import CRANK_INERTIA, CRANK_RADIUS, PISTON_MASS, ROD_LENGTH, RPM, slider_crank
 
 LAM = CRANK_RADIUS / ROD_LENGTH
@@ -100,7 +101,7 @@ def test_free_forces():
     assert np.max(np.abs(rod.fy_joint)) < 1e-6 * amplitude
 
 
-@pytest.mark.parametrize("path", ["numpy", "compiled"])
+@pytest.mark.parametrize("path", ["numpy", pytest.param("compiled", marks=requires_compiled)])
 def test_recovered_multipliers_remove_the_index_3_reaction_error(path):
     """``recover_multipliers=True``: the reactions from the index-1 equations at the stored positions
     carry only the position and velocity error of the scheme (speed error ~1e-5 of W0; measured 1.0e-5
