@@ -12,6 +12,7 @@ from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
+from starlette.routing import Match, Mount
 
 from backend import __version__
 from backend.api.main import api_router
@@ -19,7 +20,7 @@ from backend.core.config import Settings
 from backend.core.errors import install_error_handlers
 from backend.jobs.runner import JobRunner
 from backend.jobs.store import JobStore
-from backend.middleware import BodyLimitMiddleware
+from backend.middleware import BodyLimitMiddleware, JsonGuardMiddleware
 
 log = logging.getLogger("cranksim")
 
@@ -29,6 +30,17 @@ PLACEHOLDER = """<!doctype html>
 <p>The design page is not installed yet (no <code>frontend/index.html</code>).
 The REST API is running: see <a href="/docs">/docs</a>.</p></body></html>
 """
+
+
+class FrontendMount(Mount):
+    """The static files at ``/`` for every path outside ``/api``, so that an API path with a wrong method
+    is 405 (the router's partial match) and an unknown API path 404, both in the common error shape."""
+
+    def matches(self, scope):
+        path = scope.get("path", "")
+        if path == "/api" or path.startswith("/api/"):
+            return Match.NONE, {}
+        return super().matches(scope)
 
 
 def create_app(workers: int | None = None, settings: Settings | None = None) -> FastAPI:
@@ -63,13 +75,14 @@ def create_app(workers: int | None = None, settings: Settings | None = None) -> 
     app.state.settings = settings
     install_error_handlers(app)
     app.include_router(api_router, prefix="/api")
+    app.add_middleware(JsonGuardMiddleware)  # inside the body limit: sees bounded bodies only
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.MAX_BODY_BYTES)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])
     frontend = settings.FRONTEND_DIR
     if (frontend / "index.html").is_file():
-        app.mount("/", StaticFiles(directory=frontend, html=True), name="frontend")
+        app.router.routes.append(FrontendMount("/", StaticFiles(directory=frontend, html=True), name="frontend"))
     else:
 
         @app.get("/", include_in_schema=False, response_class=HTMLResponse)

@@ -68,10 +68,10 @@ def loc_path(loc) -> str:
 def _validation_fields(errors) -> list[dict]:
     fields, seen = [], set()
     for e in errors:
-        path = loc_path(e.get("loc", ()))
+        path = loc_path(e.get("loc", ())) or "body"  # an error of the whole body (missing, not an object)
         message = str(e.get("msg", "invalid"))
         if e.get("type") == "json_invalid":
-            path, message = "", f"invalid JSON: {e.get('ctx', {}).get('error', message)}"
+            path, message = "body", f"invalid JSON: {e.get('ctx', {}).get('error', message)}"
         if path in seen:
             continue
         seen.add(path)

@@ -7,6 +7,7 @@ Every CSV the project writes goes through :func:`writer` or :func:`safe_row`.
 """
 
 import csv
+import io
 import re
 
 FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")  # First characters that make a spreadsheet evaluate a cell.
@@ -28,13 +29,26 @@ def safe_row(row):
 
 
 class _SafeWriter:
-    """``csv.writer`` whose rows are neutralised cell by cell."""
+    """``csv.writer`` whose rows are neutralised cell by cell.
+
+    With a ``lineterminator`` of ``"\n"`` the csv module leaves a carriage return inside a cell unquoted,
+    which readers take for the end of a row; a row holding one is written quoted as with ``"\r\n"``."""
 
     def __init__(self, handle, **kwargs):
+        self._handle = handle
+        self._terminator = kwargs.get("lineterminator", "\r\n")
         self._writer = csv.writer(handle, **kwargs)
+        self._line = io.StringIO()
+        self._quoting_writer = csv.writer(self._line, **{**kwargs, "lineterminator": "\r\n"})
 
     def writerow(self, row):
-        return self._writer.writerow(safe_row(row))
+        cells = safe_row(row)
+        if not any(isinstance(c, str) and "\r" in c for c in cells):
+            return self._writer.writerow(cells)
+        self._line.seek(0)
+        self._line.truncate()
+        self._quoting_writer.writerow(cells)
+        return self._handle.write(self._line.getvalue()[:-2] + self._terminator)
 
     def writerows(self, rows):
         for row in rows:

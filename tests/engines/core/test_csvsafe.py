@@ -27,3 +27,9 @@ def test_rows_and_writer():
     w.writerows([["=1+2", -1.5], ["@SUM(1)", 3]])
     rows = list(csv.reader(io.StringIO(out.getvalue())))
     assert rows == [["name", "value"], ["'=1+2", "-1.5"], ["'@SUM(1)", "3"]]
+
+
+def test_a_carriage_return_inside_a_cell_is_quoted():
+    out = io.StringIO()
+    writer(out, lineterminator="\n").writerows([["a\rb", 1], ["c", 2]])
+    assert list(csv.reader(io.StringIO(out.getvalue(), newline=""))) == [["a\rb", "1"], ["c", "2"]]
