@@ -1,15 +1,15 @@
 # cranksim: the web app and REST API in one container.
 #   docker build -t cranksim .
 #   docker run -p 8000:8000 -v cranksim-data:/data cranksim
-# Settings come from CRANKSIM_* environment variables (see backend/core/config.py).
+# Settings come from CRANKSIM_* environment variables (see backend/core/config.py). The design page is
+# package data of the install (the frontend package), so no path to it is configured here.
 FROM python:3.11-slim
 
 ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
-    CRANKSIM_DATA_DIR=/data \
-    CRANKSIM_FRONTEND_DIR=/app/frontend
+    CRANKSIM_DATA_DIR=/data
 
 WORKDIR /app
 COPY . /app

@@ -1,19 +1,20 @@
 """The FastAPI app: ``create_app()`` wires settings, the job store and runner, the API and the frontend.
 
-The API lives under ``/api`` (OpenAPI at ``/docs`` and ``/openapi.json``); the static frontend
-(``CRANKSIM_FRONTEND_DIR``, by default the repository's ``frontend/``) is served at ``/``, or a
-placeholder page while ``frontend/index.html`` does not exist yet.
+The API lives under ``/api`` (OpenAPI at ``/docs`` and ``/openapi.json``); the design page is served at
+``/``: the ``frontend`` package installed with cranksim (found with ``importlib.resources``, so any working
+directory will do), or the directory ``CRANKSIM_FRONTEND_DIR`` names.
 """
 
 import logging
 from contextlib import asynccontextmanager
+from pathlib import Path
 
 from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
-from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from starlette.routing import Match, Mount
 
+import frontend
 from backend import __version__
 from backend.api.main import api_router
 from backend.core.config import Settings
@@ -24,12 +25,15 @@ from backend.middleware import BodyLimitMiddleware, JsonGuardMiddleware
 
 log = logging.getLogger("cranksim")
 
-PLACEHOLDER = """<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>cranksim</title></head>
-<body><h1>cranksim</h1>
-<p>The design page is not installed yet (no <code>frontend/index.html</code>).
-The REST API is running: see <a href="/docs">/docs</a>.</p></body></html>
-"""
+
+
+def frontend_dir(settings: Settings) -> Path:
+    """The directory served at ``/``; a configured one without ``index.html`` is refused, naming the setting."""
+    if settings.FRONTEND_DIR is None:
+        return frontend.directory()
+    if not (settings.FRONTEND_DIR / "index.html").is_file():
+        raise ValueError(f"CRANKSIM_FRONTEND_DIR={settings.FRONTEND_DIR} holds no index.html")
+    return settings.FRONTEND_DIR
 
 
 class FrontendMount(Mount):
@@ -80,13 +84,6 @@ def create_app(workers: int | None = None, settings: Settings | None = None) -> 
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])
-    frontend = settings.FRONTEND_DIR
-    if (frontend / "index.html").is_file():
-        app.router.routes.append(FrontendMount("/", StaticFiles(directory=frontend, html=True), name="frontend"))
-    else:
-
-        @app.get("/", include_in_schema=False, response_class=HTMLResponse)
-        def placeholder():
-            return PLACEHOLDER
-
+    app.router.routes.append(FrontendMount("/", StaticFiles(directory=frontend_dir(settings), html=True),
+                                           name="frontend"))
     return app

@@ -1,8 +1,8 @@
 """The HTML report of a result: one self-contained file (Plotly.js inline, no network), thesis-appendix layout.
 
 ``render_report(result_dict) -> str`` takes the JSON form of any model's result (``ModelResult.to_dict()``,
-what ``GET /api/jobs/{id}/result`` returns) and is a pure function: no I/O but reading the installed plotly
-package's ``plotly.min.js`` (cached). Layout:
+what ``GET /api/jobs/{id}/result`` returns) and is a pure function: no I/O but reading the design page's
+pinned Plotly.js and model palette (``frontend/vendor``, ``frontend/js/palette.json``; cached). Layout:
 
 - a compare result (the four models): for each quantity of the Table-14 metric a section as in the thesis'
   appendix ("Numerical Result"): the values of biggest difference (MBS, reference, difference), the MBS
@@ -20,9 +20,9 @@ import functools
 import html
 import json
 import math
-from pathlib import Path
 
-PLOTLY_FILE = "package_data/plotly.min.js"  # Plotly.js inside the installed Python plotly package.
+import frontend
+
 SIGNIFICANT = 0.02  # Relative differences below this are "not significant", as in the thesis' appendix.
 MAX_TABLE_ROWS = 2000  # Sweep rows shown in the table (all are in the CSV).
 QUANTITY_TITLES = {
@@ -32,7 +32,6 @@ QUANTITY_TITLES = {
     "torque_nm": ("Torque", "Nm"),
     "section_moment_nm": ("Torsional deformation moment", "Nm"),
 }
-MODEL_COLOURS = {"mbs": "#1f77b4", "kinetostatic": "#d62728", "analytic": "#2ca02c", "frequency": "#9467bd"}
 SOLVER_KEYS = ("steps", "newton_iterations", "factorizations", "solve_wall_s", "initial_speed_rad_s", "time_step_s",
                "harmonics", "inertia_model", "static_moments", "critical_speed_rpm", "cycle_time_s")
 CSS = """
@@ -48,10 +47,19 @@ pre{background:#f7f7f7;padding:.8em;font-size:.8em;max-height:24em;overflow:auto
 
 @functools.lru_cache(maxsize=1)
 def plotly_js() -> str:
-    """The installed Plotly.js bundle (inlined into every report)."""
-    import plotly
+    """The page's pinned Plotly.js bundle (inlined into every report)."""
+    return frontend.read_text(frontend.PLOTLY_JS)
 
-    return (Path(plotly.__file__).parent / PLOTLY_FILE).read_text(encoding="utf-8")
+
+@functools.lru_cache(maxsize=1)
+def model_styles() -> dict:
+    """The page's model palette: ``{model: {"label", "color", "dash", "width", "opacity"}}``."""
+    return frontend.palette()
+
+
+def _line(model: str) -> dict:
+    style = model_styles().get(model, {})
+    return {"color": style.get("color", "#333"), "dash": style.get("dash", "solid"), "width": style.get("width", 1.5)}
 
 
 def software_version() -> str:
@@ -164,11 +172,12 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
                          " no relative difference.</p>")
             continue
         traces = []
-        for model in ("mbs", "kinetostatic", "analytic", "frequency"):
+        for model in ("kinetostatic", "analytic", "frequency", "mbs"):  # MBS on top, as on the page
             curve = _curve(models, model, d["quantity"])
             if curve is not None and len(curve) == len(grid):
-                traces.append({"type": "scatter", "mode": "lines", "name": model, "x": _clean(grid), "y": _clean(curve),
-                               "line": {"color": MODEL_COLOURS[model], "width": 1.5}})
+                traces.append({"type": "scatter", "mode": "lines", "x": _clean(grid), "y": _clean(curve),
+                               "name": model_styles().get(model, {}).get("label", model), "line": _line(model),
+                               "opacity": model_styles().get(model, {}).get("opacity", 1)})
         traces.append({"type": "scatter", "mode": "markers", "name": "biggest difference", "x": [d["angle_deg"]] * 2,
                        "y": [d["mbs_value"], d["reference_value"]], "marker": {"size": 9, "color": "#000",
                                                                                "symbol": "x"}})

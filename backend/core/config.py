@@ -13,7 +13,7 @@ variable                   default                         meaning
 ``CRANKSIM_RETENTION_COUNT`` 10000                         at most this many finished jobs kept (0: no limit)
 ``CRANKSIM_MAX_BODY_BYTES``  2000000                       larger request bodies get 413
 ``CRANKSIM_CANCEL_GRACE_S``  1.0                           time a cancelled job may take to stop by itself
-``CRANKSIM_FRONTEND_DIR``  the repository's ``frontend/``  static files served at ``/``
+``CRANKSIM_FRONTEND_DIR``  the installed ``frontend``      static files served at ``/`` (must hold index.html)
 ``CRANKSIM_TEST_MODELS``   false                           TEST ONLY: registers the ``test-sleep`` model
 =========================  ==============================  ==============================================
 """
@@ -23,8 +23,6 @@ from pathlib import Path
 
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
-
-REPO_FRONTEND_DIR = Path(__file__).resolve().parents[2] / "frontend"  # frontend/ next to backend/.
 
 
 def _cores() -> int:
@@ -46,7 +44,7 @@ class Settings(BaseSettings):
     RETENTION_COUNT: int = Field(default=10_000, ge=0)
     MAX_BODY_BYTES: int = Field(default=2_000_000, ge=1024)
     CANCEL_GRACE_S: float = Field(default=1.0, ge=0)
-    FRONTEND_DIR: Path = REPO_FRONTEND_DIR
+    FRONTEND_DIR: Path | None = None  # None: the design page installed with the package (frontend.directory())
     TEST_MODELS: bool = False
 
     @property

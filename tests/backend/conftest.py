@@ -14,8 +14,7 @@ FINAL = ("succeeded", "failed", "cancelled")
 
 
 def make_settings(tmp_path, **overrides) -> Settings:
-    values = {"DATA_DIR": tmp_path / "data", "WORKERS": 2, "TEST_MODELS": True, "CANCEL_GRACE_S": 0.5,
-              "FRONTEND_DIR": tmp_path / "no-frontend"}
+    values = {"DATA_DIR": tmp_path / "data", "WORKERS": 2, "TEST_MODELS": True, "CANCEL_GRACE_S": 0.5}
     values.update(overrides)
     return Settings(**values)
 

@@ -23,10 +23,14 @@ def cranksim_command() -> list[str]:
 
 
 class Server:
-    """``cranksim serve`` with its data in ``data_dir``; ``env`` adds CRANKSIM_* settings."""
+    """``cranksim serve`` with its data in ``data_dir``; ``env`` adds CRANKSIM_* settings; ``command`` (default
+    this interpreter's ``cranksim``) and ``cwd`` start another install from another directory."""
 
-    def __init__(self, data_dir: Path, workers: int = 2, env: dict | None = None, port: int | None = None):
+    def __init__(self, data_dir: Path, workers: int = 2, env: dict | None = None, port: int | None = None,
+                 command: list[str] | None = None, cwd: Path | None = None):
         self.data_dir = data_dir
+        self.command = command or cranksim_command()
+        self.cwd = cwd
         self.workers = workers
         self.port = port or free_port()
         self.url = f"http://127.0.0.1:{self.port}"
@@ -36,9 +40,9 @@ class Server:
 
     def start(self, timeout: float = 30.0) -> "Server":
         self.data_dir.mkdir(parents=True, exist_ok=True)
-        command = cranksim_command() + ["serve", "--host", "127.0.0.1", "--port", str(self.port),
+        command = self.command + ["serve", "--host", "127.0.0.1", "--port", str(self.port),
                                         "--workers", str(self.workers)]
-        self.process = subprocess.Popen(command, env=self.env, stdout=open(self.log, "ab"),
+        self.process = subprocess.Popen(command, env=self.env, cwd=self.cwd, stdout=open(self.log, "ab"),
                                         stderr=subprocess.STDOUT)
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:

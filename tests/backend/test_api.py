@@ -4,11 +4,13 @@ import csv
 import io
 import json
 import math
+import re
 
 import pytest
 
 from backend.jobs.testing import NAME as SLEEP
-from tests.backend.conftest import pid_alive, wait_for, wait_gone
+from backend.main import create_app
+from tests.backend.conftest import make_settings, pid_alive, wait_for, wait_gone
 
 
 def assert_error_shape(response, status: int, code: str | None = None) -> dict:
@@ -279,9 +281,17 @@ def test_model_failure_is_a_failed_job_not_an_api_error(client, spec):
     assert_error_shape(client.get(created["links"]["result"]), 409, "no_result")
 
 
-def test_root_serves_a_placeholder_without_frontend(client):
+def test_root_serves_the_installed_design_page(client):
     r = client.get("/")
-    assert r.status_code == 200 and "frontend/index.html" in r.text
+    assert r.status_code == 200 and 'id="plot-torque"' in r.text
+    script = re.search(r'<script src="(vendor/plotly-[\d.]+\.min\.js)"', r.text)
+    assert script and client.get(f"/{script.group(1)}").status_code == 200
+    assert client.get("/js/palette.json").headers["content-type"].startswith("application/json")
+
+
+def test_a_frontend_dir_without_index_html_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="CRANKSIM_FRONTEND_DIR=.*no index.html"):
+        create_app(settings=make_settings(tmp_path, FRONTEND_DIR=tmp_path / "empty"))
 
 
 def test_root_serves_the_frontend(make_client, tmp_path):

@@ -38,7 +38,8 @@ def test_dockerfile_directives():
     assert json.loads(values("VOLUME")[0]) == ["/data"]
     assert values("EXPOSE") == ["8000"]
     env = " ".join(values("ENV"))
-    assert "CRANKSIM_DATA_DIR=/data" in env and "CRANKSIM_FRONTEND_DIR=/app/frontend" in env
+    assert "CRANKSIM_DATA_DIR=/data" in env
+    assert "CRANKSIM_FRONTEND_DIR" not in env  # the page is package data of the install, not a path in /app
     assert json.loads(values("CMD")[-1]) == ["cranksim", "serve", "--host", "0.0.0.0", "--port", "8000"]
 
 
@@ -64,7 +65,8 @@ def test_entrypoint_command_runs():
 
 @pytest.mark.slow
 def test_package_builds_from_the_repository(tmp_path):
-    """The image's install step (a non-editable install from the repo): the wheel holds both packages and the data."""
+    """The image's install step (a non-editable install from the repo): the wheel holds the packages, the gas data
+    and the design page with its pinned Plotly.js and palette (tests/backend/test_install.py serves it)."""
     out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(ROOT)],
                          capture_output=True, text=True, timeout=180)
     if out.returncode != 0 and ("No matching distribution" in out.stderr or "Could not find" in out.stderr):
@@ -73,3 +75,6 @@ def test_package_builds_from_the_repository(tmp_path):
     names = zipfile.ZipFile(next(tmp_path.glob("cranksim-*.whl"))).namelist()
     assert "backend/main.py" in names and "backend/jobs/worker.py" in names
     assert "engines/gas/data/default_gas_pressure.csv" in names
+    for name in ("frontend/__init__.py", "frontend/index.html", "frontend/css/app.css", "frontend/js/main.js",
+                 "frontend/js/palette.json", "frontend/vendor/plotly-3.7.0.min.js"):
+        assert name in names, name

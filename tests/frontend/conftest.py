@@ -1,7 +1,7 @@
 """Fixtures of the browser test: a real ``cranksim serve`` on a free port and headless Debian Chromium.
 
 Playwright for Python drives the system browser (``/usr/bin/chromium``); no browser is downloaded.
-Everything skips with a reason when Chromium, Playwright or the backend app is missing.
+Everything skips with a reason when Chromium or Playwright is missing.
 """
 
 import importlib.util
@@ -36,8 +36,6 @@ def _skip_reason() -> str | None:
         return f"Chromium not found at {CHROMIUM} (apt-get install chromium)"
     if importlib.util.find_spec("playwright") is None:
         return "playwright is not installed (pip install playwright; no 'playwright install' needed)"
-    if not (REPO / "backend" / "main.py").exists():
-        return "backend/main.py (the app served by cranksim serve) does not exist yet"
     return None
 
 

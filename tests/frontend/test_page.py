@@ -15,7 +15,7 @@ pytestmark = pytest.mark.browser
 
 SCREENSHOT_DIR = Path(os.environ.get("CRANKSIM_SCREENSHOT_DIR", "/tmp"))  # Where the screenshots go.
 JOB_TIMEOUT_MS = 60_000  # Longest wait for one job in the browser.
-PLOTLY_VERSION = "3.7.0"  # The pinned Plotly.js in frontend/vendor (from the Python plotly package).
+PLOTLY_VERSION = "3.7.0"  # The pinned Plotly.js in frontend/vendor, used by the page and the report.
 FRONTEND = Path(__file__).resolve().parents[2] / "frontend"
 
 
@@ -45,17 +45,17 @@ def run_model(page, button_label, model):
     return row.inner_text()
 
 
-def test_pinned_plotly_is_the_python_package_copy():
-    import plotly
+def test_one_pinned_plotly_for_page_and_report():
+    import frontend
+    from backend.report import plotly_js
 
     vendored = FRONTEND / "vendor" / f"plotly-{PLOTLY_VERSION}.min.js"
     assert vendored.exists(), "frontend/vendor must hold the pinned plotly.js"
     assert f"plotly.js v{PLOTLY_VERSION}" in vendored.read_text(encoding="utf-8")[:200]
-    assert f"vendor/plotly-{PLOTLY_VERSION}.min.js" in (FRONTEND / "index.html").read_text(encoding="utf-8")
-    shipped = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
-    if shipped.exists() and f"v{PLOTLY_VERSION}" not in shipped.read_text(encoding="utf-8")[:200]:
-        pytest.fail(f"the plotly package now ships another plotly.js; copy it to frontend/vendor "
-                    f"under its version and update index.html ({shipped})")
+    assert frontend.PLOTLY_JS == f"vendor/plotly-{PLOTLY_VERSION}.min.js"
+    assert f'<script src="{frontend.PLOTLY_JS}"' in (FRONTEND / "index.html").read_text(encoding="utf-8")
+    assert plotly_js() == vendored.read_text(encoding="utf-8")  # the report inlines the same copy
+    assert len(list((FRONTEND / "vendor").glob("plotly*.js"))) == 1
 
 
 def test_design_page(page, server_url):
