@@ -17,6 +17,7 @@ from engines.presets import describe_presets, preset
 
 EXIT_FAILED = 1  # The model ran and reported a failure.
 EXIT_USAGE = 2  # Invalid input or arguments.
+SUMMARY_LINES = 40  # Most scalar lines the terminal summary of ``cranksim run`` prints.
 
 
 def parse_option(text: str) -> tuple[str, object]:
@@ -57,13 +58,44 @@ def cmd_preset(args) -> int:
     return 0
 
 
+def _scalar_lines(scalars: dict, prefix: str = "") -> list[str]:
+    """``name  value`` for the numbers and short texts of a result's scalars, nested dicts one level deep."""
+    lines = []
+    for name, value in scalars.items():
+        if isinstance(value, bool) or isinstance(value, str) and len(value) <= 60:
+            lines.append(f"{prefix}{name:<{44 - len(prefix)}} {value}")
+        elif isinstance(value, int | float):
+            lines.append(f"{prefix}{name:<{44 - len(prefix)}} {value:.6g}")
+        elif isinstance(value, list):
+            lines.append(f"{prefix}{name:<{44 - len(prefix)}} [{len(value)} values]")
+        elif isinstance(value, dict) and not prefix:
+            lines.extend(_scalar_lines(value, prefix=f"{name}."))
+    return lines
+
+
+def summary_text(result: dict) -> str:
+    """A short terminal summary of a result: status, message, warnings and scalars (not the series)."""
+    head = [f"{result['model']}: {result['status']}" + (f": {result['message']}" if result.get("message") else "")]
+    head += [f"warning: {w}" for w in result.get("warnings", [])]
+    lines = _scalar_lines(result.get("scalars", {}))
+    if len(lines) > SUMMARY_LINES:
+        lines = lines[:SUMMARY_LINES] + [f"... and {len(lines) - SUMMARY_LINES} more"]
+    series = ", ".join(result.get("series", {}))
+    tail = [f"series: {series}" if series else "",
+            "(a summary because stdout is a terminal: the full result with --out FILE, --format json|csv, or piped)"]
+    return "\n".join([*head, *lines, *(t for t in tail if t)]) + "\n"
+
+
 def cmd_run(args) -> int:
     spec = load_description(args.file)
     options = dict(parse_option(o) for o in args.option)
     if args.model not in available_models():
         raise SpecError("--model", f"must be one of {', '.join(available_models())}, got {args.model!r}")
     result = run_model(args.model, spec, options).to_dict()
-    text = result_csv(result) if args.format == "csv" else json.dumps(result, indent=1) + "\n"
+    if args.format is None and not args.out and sys.stdout.isatty():
+        text = summary_text(result)  # megabytes of series are of no use on a terminal
+    else:
+        text = result_csv(result) if args.format == "csv" else json.dumps(result, indent=1) + "\n"
     if args.out:
         Path(args.out).write_text(text)
     else:
@@ -134,7 +166,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", dest="option", action="append", default=[], metavar="KEY=VALUE",
                    help="model option, value parsed as JSON where it parses (repeatable)")
     p.add_argument("--out", help="write the result to this file instead of stdout")
-    p.add_argument("--format", choices=("json", "csv"), default="json", help="result format (default json)")
+    p.add_argument("--format", choices=("json", "csv"), default=None,
+                   help="result format (default json; on a terminal without --out a short summary of the scalars)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("study", help="run a named set of case studies (thesis: chapter 5, Table 14)",

@@ -1,6 +1,7 @@
 """The command line: presets, run, formats, and one-line errors with exit code 2 for bad input."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -46,6 +47,24 @@ def test_csv_format(tmp_path, capsys):
     header = lines[0].split(",")
     assert header[0] == "shaft_deg" and "cyl1_piston_travel_m" in header
     assert len(lines) == 1 + 360
+
+
+def test_run_on_a_terminal_prints_a_summary_and_json_when_piped_or_asked(tmp_path, capsys, monkeypatch):
+    main(["preset", "thesis-2cyl-gas"])
+    path = tmp_path / "spec.json"
+    path.write_text(capsys.readouterr().out)
+    assert main(["run", str(path)]) == 0  # stdout not a terminal (captured, as when piped): the JSON contract
+    assert json.loads(capsys.readouterr().out)["model"] == "kinetostatic"
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+    assert main(["run", str(path)]) == 0
+    summary = capsys.readouterr().out
+    assert summary.startswith("kinetostatic: succeeded\n") and len(summary) < 5000
+    assert re.search(r"^torque_mean_nm +[-\d.e+]+$", summary, re.MULTILINE) and "--out FILE" in summary
+    assert main(["run", str(path), "--format", "json"]) == 0  # asked for: the full JSON on the terminal too
+    assert len(json.loads(capsys.readouterr().out)["series"]["torque_nm"]) == 1440
+    out = tmp_path / "result.json"
+    assert main(["run", str(path), "--out", str(out)]) == 0 and capsys.readouterr().out == ""
+    assert json.loads(out.read_text())["status"] == "succeeded"
 
 
 @pytest.mark.parametrize(
