@@ -9,14 +9,18 @@ whose module is absent is simply not available.
 """
 
 import importlib
+import logging
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass, fields
 
-from engines.core.options import parse_options
+from engines.core.options import parse_options, plain_value
 from engines.core.results import ModelResult, failed, non_finite_names
 from engines.description.cranktrain import Cranktrain
+from engines.description.fields import default_of
+from engines.description.schema import json_schema
 
 Progress = Callable[[float, str], bool]
+log = logging.getLogger("cranksim.models")
 
 
 @dataclass(frozen=True)
@@ -57,15 +61,33 @@ MODELS: dict[str, ModelEntry] = {
 
 
 def available_models() -> dict[str, str]:
-    """``{name: description}`` of the models whose module is present."""
+    """``{name: description}`` of the models whose module imports and defines what the table names.
+
+    A model module that fails to import for any reason is left out (and logged), not fatal.
+    """
     out = {}
     for name, entry in MODELS.items():
         try:
             entry.load()
         except (ImportError, AttributeError):
             continue
+        except Exception:
+            log.exception("model %r is registered but its module %s fails to import", name, entry.module)
+            continue
         out[name] = entry.description
     return out
+
+
+def options_schema(name: str) -> dict:
+    """The JSON Schema of model ``name``'s options (ranges, defaults, units, help)."""
+    options_class, _ = MODELS[name].load()
+    return json_schema(options_class)
+
+
+def option_defaults(name: str) -> dict:
+    """The default options of model ``name`` as JSON values, from the field declarations."""
+    options_class, _ = MODELS[name].load()
+    return {f.name: plain_value(default_of(f)) for f in fields(options_class) if default_of(f) is not MISSING}
 
 
 def model_options(name: str, options: dict | None):

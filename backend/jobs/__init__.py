@@ -9,7 +9,6 @@ module         job
 ``worker``     what runs inside a worker process (imported by the forkserver once)
 ``submit``     from a request to a stored job (checks, limits, hash, reuse) and the public job form
 ``limits``     estimated integrator steps of a job, checked against MAX_STEPS before it is queued
-``catalog``    the available models (a broken model module is left out, not fatal)
 ``hashing``    canonical JSON and the content hash used to reuse stored results
 ``testing``    TEST ONLY: a slow model registered when CRANKSIM_TEST_MODELS is set
 =============  ==================================================================================

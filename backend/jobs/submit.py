@@ -5,14 +5,13 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 
 from backend.core.errors import ApiError, spec_error
-from backend.jobs.catalog import available_models
 from backend.jobs.hashing import canonical_json, content_hash, normalised_options
 from backend.jobs.limits import check_steps
 from backend.jobs.store import JobRecord, JobStore
 from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
 from engines.description.cranktrain import from_dict, to_dict
 from engines.description.errors import SpecError
-from engines.models import model_options
+from engines.models import available_models, model_options
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ import time
 from dataclasses import dataclass
 
 from engines.core.results import ModelResult
-from engines.description import checks
+from engines.description import fields as fd
 from engines.models import MODELS, ModelEntry
 
 NAME = "test-sleep"  # Model name of the test model.
@@ -18,18 +18,14 @@ NAME = "test-sleep"  # Model name of the test model.
 
 @dataclass(frozen=True)
 class SleepOptions:
-    duration_s: float = 5.0
-    step_s: float = 0.02
-    ignore_cancel: bool = False
-    steps_per_rev: int = 0
-    revolutions: float = 0.0
+    duration_s: float = fd.number(5.0, lo=0, hi=3600, unit="s")
+    step_s: float = fd.number(0.02, lo=0.001, hi=10, unit="s")
+    ignore_cancel: bool = fd.boolean(False)
+    steps_per_rev: float = fd.number(0, lo=0, hi=1e12)
+    revolutions: float = fd.number(0.0, lo=0, hi=1e12)
 
     def __post_init__(self):
-        checks.number("duration_s", self.duration_s, 0, 3600)
-        checks.number("step_s", self.step_s, 0.001, 10)
-        checks.boolean("ignore_cancel", self.ignore_cancel)
-        checks.number("steps_per_rev", self.steps_per_rev, 0, 1e12)
-        checks.number("revolutions", self.revolutions, 0, 1e12)
+        fd.validate(self)
 
 
 def run_sleep(spec, options: SleepOptions | None = None, progress=None) -> ModelResult:

@@ -16,10 +16,9 @@ import time
 import traceback
 import zlib
 
-from backend.jobs.catalog import available_models
 from engines.description.cranktrain import from_dict
 from engines.description.errors import SpecError
-from engines.models import run_model
+from engines.models import available_models, run_model
 
 PROGRESS_INTERVAL_S = 0.1  # Shortest time between two progress messages.
 MESSAGE_CHARS = 500  # Longest progress or failure message kept.

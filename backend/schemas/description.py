@@ -1,112 +1,79 @@
-"""The cranktrain description JSON as pydantic models: field names and types, nothing more.
+"""The cranktrain description JSON as pydantic models, generated from the engines' field definitions.
 
-Every class mirrors a dataclass of :mod:`engines.description.cranktrain` field for field (a test checks it),
-forbids unknown fields and takes its string flags from :mod:`engines.description.constants`. Ranges and the
-cross-field rules live in the engines only: the API parses with these models for types, then
-calls ``engines.description.cranktrain.from_dict`` on ``model_dump(exclude_unset=True)``.
+Nothing here is written by hand: every class is made by :func:`edge_model` from a dataclass of
+:mod:`engines.description` and its :class:`~engines.description.fields.FieldInfo` declarations.
+The models give FastAPI the structure (nested objects, lists, unknown fields refused) and put each
+field's schema from :func:`engines.description.schema.field_schema` (ranges, enums, units,
+defaults, help) into ``/openapi.json``. The values themselves are checked by the engines
+(``from_dict``), so the API, the CLI and the page give the same message for the same mistake.
 """
 
-from typing import Literal
+from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+import dataclasses
+from typing import Any
 
-from engines.description.constants import CYCLES, GAS_KINDS, LOAD_KINDS
+from pydantic import BaseModel, ConfigDict, Field, create_model
 
-Cycle = Literal[CYCLES]
-LoadKind = Literal[LOAD_KINDS]
-GasKind = Literal[GAS_KINDS]
+from engines.description import fields as fd
+from engines.description.cranktrain import Cranktrain
+from engines.description.schema import field_schema
 
-
-class _Strict(BaseModel):
-    """JSON types as they are: no strings for numbers, no NaN, no unknown fields."""
-
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+_MODELS: dict[type, type[BaseModel]] = {}
 
 
-class CylinderIn(_Strict):
-    tdc_deg: float
-    firing_deg: float
-    bank_deg: float = 0.0
-    axial_position_m: float = 0.0
+class _Edge(BaseModel):
+    """Structure only: unknown fields refused, values passed to the engines as sent."""
 
-
-class GeometryIn(_Strict):
-    crank_radius_m: float
-    rod_length_m: float
-    bore_m: float
-    pin_offset_m: float = 0.0
-
-
-class MassesIn(_Strict):
-    piston_kg: float
-    rod_kg: float = 0.0
-    rod_inertia_kgm2: float = 0.0
-    rod_cg_from_big_end_m: float = 0.0
-    crank_inertia_kgm2: float
-    crank_rotating_kg: float = 0.0
-
-
-class CrankshaftIn(_Strict):
-    """One value per section (stiffness, relative damping) or per crank (absolute damping), or one for all."""
-
-    stiffness_nm_per_rad: float | list[float] = [400000.0]
-    relative_damping_nms_per_rad: float | list[float] = [2.0]
-    absolute_damping_nms_per_rad: float | list[float] = [0.0]
-
-
-class FlywheelIn(_Strict):
-    inertia_kgm2: float = 0.0
-    stiffness_nm_per_rad: float | None = None
-
-
-class LoadIn(_Strict):
-    kind: LoadKind = "mean_gas"
-    moment_nm: float | None = None
-    coefficient_nms_per_rad: float | None = None
-
-
-class PressureTableIn(_Strict):
-    """Absolute pressure over the cylinder's own cycle at one speed, firing TDC at 360 deg."""
-
-    speed_rpm: float
-    crank_deg: list[float]
-    pressure_pa: list[float]
-
-
-class GasIn(_Strict):
-    kind: GasKind = "default"
-    harmonics: int = 50
-    crankcase_pressure_pa: float = 100000.0
-    tables: list[PressureTableIn] = []
-
-
-class CranktrainIn(_Strict):
-    """A whole cranktrain in SI units (the public description contract)."""
-
-    name: str = ""
-    cycle: Cycle = "four_stroke"
-    speed_rpm: float
-    cylinders: list[CylinderIn]
-    geometry: GeometryIn
-    masses: MassesIn
-    crankshaft: CrankshaftIn = CrankshaftIn()
-    flywheel: FlywheelIn = FlywheelIn()
-    load: LoadIn = LoadIn()
-    gas: GasIn = GasIn()
+    model_config = ConfigDict(extra="forbid")
 
     def engine_dict(self) -> dict:
-        """What the client sent, typed, for ``engines.description.cranktrain.from_dict`` (its defaults apply)."""
+        """What the client sent, for ``engines.description.from_dict`` (the engines' defaults apply)."""
         return self.model_dump(exclude_unset=True)
 
 
-MIRRORS = {  # Schema class -> name of the engines.description.cranktrain dataclass it mirrors.
-    CylinderIn: "Cylinder",
-    GeometryIn: "Geometry",
-    MassesIn: "Masses",
-    CrankshaftIn: "Crankshaft",
-    FlywheelIn: "Flywheel",
-    LoadIn: "Load",
-    PressureTableIn: "PressureTable",
-    GasIn: "Gas",
-    CranktrainIn: "Cranktrain",
-}
+def _replace_schema(schema_of_field: dict):
+    def apply(schema: dict) -> None:
+        schema.clear()
+        schema.update(schema_of_field)
+    return apply
+
+
+def _jsonable(value):
+    if isinstance(value, tuple):
+        return [_jsonable(v) for v in value]
+    return value
+
+
+def _field(f: dataclasses.Field, info: fd.FieldInfo):
+    """(annotation, FieldInfo) of one pydantic field for the dataclass field ``f``."""
+    default = fd.default_of(f)
+    if info.kind == "object":
+        model = edge_model(info.cls)
+        extra = {"title": info.label} if info.label else {}
+        if default is dataclasses.MISSING:
+            return model, Field(..., json_schema_extra=extra)
+        return model, Field(default_factory=model, json_schema_extra=extra)
+    if info.kind == "objects":
+        model = edge_model(info.cls)
+        extra = {"title": info.label, **({"maxItems": info.max_length} if info.max_length else {})}
+        if default is dataclasses.MISSING:
+            return list[model], Field(..., json_schema_extra=extra)
+        return list[model], Field(default_factory=lambda d=default: list(d), json_schema_extra=extra)
+    extra = _replace_schema(field_schema(info, default))
+    if default is dataclasses.MISSING:
+        return Any, Field(..., json_schema_extra=extra)
+    return Any, Field(_jsonable(default), json_schema_extra=extra)
+
+
+def edge_model(cls) -> type[BaseModel]:
+    """The pydantic model of a declared dataclass (cached; nested dataclasses get their own)."""
+    if cls not in _MODELS:
+        definitions = {f.name: _field(f, info) for f, info in fd.declared(cls)}
+        doc = (cls.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        _MODELS[cls] = create_model(f"{cls.__name__}In", __base__=_Edge, __doc__=doc, **definitions)
+    return _MODELS[cls]
+
+
+CranktrainIn = edge_model(Cranktrain)
+MIRRORS = {model: cls.__name__ for cls, model in _MODELS.items()}  # Edge model -> dataclass name.

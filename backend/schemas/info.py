@@ -19,6 +19,12 @@ class ModelPublic(BaseModel):
     name: str
     description: str
     options: dict[str, JsonValue]
+    options_schema: dict[str, JsonValue]
+
+
+class OptionsValidated(BaseModel):
+    model: str
+    options: dict[str, JsonValue]
 
 
 class MeanGasMoment(BaseModel):

@@ -34,10 +34,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from engines.core import options as opt
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
-from engines.description import checks
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
+from engines.description.errors import SpecError
 from engines.gas.pressure import gas_curve, mean_gas_moment_nm
 from engines.kinetostatic.kinematics import slider_crank
 from engines.mbs import (
@@ -57,11 +59,17 @@ from engines.mbs import (
     recover,
     simulate,
 )
+from engines.mbs.constants import PATHS
 
 BLOCK_MASS_KG = 100.0  # Mass of the engine block body; it is fixed, so the value only scales nothing.
 BLOCK_INERTIA_KGM2 = 10.0  # Inertia of the block body (fixed, without effect on results).
 TINY_INERTIA_KGM2 = 1e-9  # Inertia given to a piston so that its angle equation stays regular.
 SPLINE_MARGIN_ROWS = 8  # Rows kept before the reported cycles for the resampling spline.
+
+
+def _path():
+    return fd.choice("auto", choices=PATHS, label="Integrator path",
+                     help="auto: the compiled loop when numba is available and the model allows it")
 
 
 @dataclass(frozen=True)
@@ -78,22 +86,17 @@ class MbsOptions:
     path : "auto", "numpy" or "compiled" implementation of the integrator
     """
 
-    steps_per_rev: int = 400
-    settle_cycles: int = 2
-    cycles: int = 1
-    rho_inf: float = 0.9
-    constant_speed: bool = False
-    stiffness_factor: float = 1.0
-    path: str = "auto"
+    steps_per_rev: int = opt.steps_per_rev()
+    settle_cycles: int = opt.settle_cycles()
+    cycles: int = fd.integer(1, lo=1, hi=1000, label="Kept cycles", help="working cycles reported")
+    rho_inf: float = opt.rho_inf()
+    constant_speed: bool = fd.boolean(False, label="Constant speed",
+                                      help="drive every crank at constant speed (the kinetostatic assumption)")
+    stiffness_factor: float = opt.stiffness_factor()
+    path: str = _path()
 
     def __post_init__(self):
-        checks.integer("steps_per_rev", self.steps_per_rev, 20, 20000)
-        checks.integer("settle_cycles", self.settle_cycles, 0, 1000)
-        checks.integer("cycles", self.cycles, 1, 1000)
-        checks.number("rho_inf", self.rho_inf, 0.0, 1.0)
-        checks.boolean("constant_speed", self.constant_speed)
-        checks.number("stiffness_factor", self.stiffness_factor, 1e-6, 1e6)
-        checks.choice("path", self.path, ("auto", "numpy", "compiled"))
+        fd.validate(self)
 
     @property
     def total_cycles(self) -> int:
@@ -444,35 +447,27 @@ class RunupOptions:
     The gas pressure is the description's curve at its nominal speed throughout, as in the thesis.
     """
 
-    speed_from_rpm: float = 1000.0
-    speed_to_rpm: float = 7000.0
-    mode: str = "drive"
-    rate_rpm_per_s: float = 2000.0
-    load_fraction: float = 0.6
-    max_time_s: float = 30.0
-    steps_per_rev_at_start: int = 800
-    rho_inf: float = 0.9
-    stiffness_factor: float = 1.0
-    drive_damping_nms_per_rad: float | None = None
-    path: str = "auto"
+    speed_from_rpm: float = fd.number(1000.0, lo=10.0, hi=30000.0, unit="rpm", display="rpm", label="Run-up from")
+    speed_to_rpm: float = fd.number(7000.0, lo=10.0, hi=30000.0, unit="rpm", display="rpm", label="Run-up to")
+    mode: str = fd.choice("drive", choices=RUNUP_MODES, label="Run-up mode",
+                          help="drive: a dynamometer holds a speed ramp; reduced_load: the thesis' way")
+    rate_rpm_per_s: float = fd.number(2000.0, lo=1.0, hi=1e6, unit="rpm/s", display="rpm_s", label="Run-up rate")
+    load_fraction: float = fd.number(0.6, lo=0.0, hi=1.0, hi_open=True, label="Load fraction",
+                                     help="reduced_load: constant load as a fraction of the mean gas moment")
+    max_time_s: float = fd.number(30.0, lo=0.01, hi=3600.0, unit="s", label="Longest run-up",
+                                  help="reduced_load: the run ends after this time at the latest")
+    steps_per_rev_at_start: int = opt.steps_per_rev(800, "Steps per revolution at start")
+    rho_inf: float = opt.rho_inf()
+    stiffness_factor: float = opt.stiffness_factor()
+    drive_damping_nms_per_rad: float | None = fd.number(
+        None, lo=0.0, hi=1e9, lo_open=True, unit="Nm s/rad", display="nms_rad", nullable=True,
+        label="Drive damping", help="between the speed ramp and crank 1 (blank: 20 x shaft inertia per second)")
+    path: str = _path()
 
     def __post_init__(self):
-        checks.number("speed_from_rpm", self.speed_from_rpm, 10.0, 30000.0, unit="rpm")
-        checks.number("speed_to_rpm", self.speed_to_rpm, 10.0, 30000.0, unit="rpm")
+        fd.validate(self)
         if self.speed_to_rpm <= self.speed_from_rpm:
-            from engines.description.errors import SpecError
-
             raise SpecError("speed_to_rpm", f"must exceed speed_from_rpm = {self.speed_from_rpm:g} rpm")
-        checks.choice("mode", self.mode, RUNUP_MODES)
-        checks.number("rate_rpm_per_s", self.rate_rpm_per_s, 1.0, 1e6, unit="rpm/s")
-        checks.number("load_fraction", self.load_fraction, 0.0, 1.0, hi_open=True)
-        checks.number("max_time_s", self.max_time_s, 0.01, 3600.0, unit="s")
-        checks.integer("steps_per_rev_at_start", self.steps_per_rev_at_start, 20, 20000)
-        checks.number("rho_inf", self.rho_inf, 0.0, 1.0)
-        checks.number("stiffness_factor", self.stiffness_factor, 1e-6, 1e6)
-        if self.drive_damping_nms_per_rad is not None:
-            checks.number("drive_damping_nms_per_rad", self.drive_damping_nms_per_rad, 0.0, 1e9, lo_open=True)
-        checks.choice("path", self.path, ("auto", "numpy", "compiled"))
 
 
 def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Moment:

@@ -8,9 +8,9 @@ the flywheel. Crank angle of cylinder k (measured from its own cylinder axis) is
 """
 
 import math
-from dataclasses import MISSING, dataclass, field, fields, replace
+from dataclasses import dataclass, replace
 
-from engines.description import checks
+from engines.description import fields as fd
 from engines.description.constants import (
     CYCLE_DEG,
     CYCLES,
@@ -24,6 +24,7 @@ from engines.description.errors import SpecError
 
 FIRING_TOLERANCE_DEG = 1e-6  # Allowed mismatch of firing_deg and tdc_deg modulo 360.
 MIN_TABLE_POINTS = 8  # Fewest samples of a gas-pressure table.
+MAX_TABLE_POINTS = 7200  # Most samples of a gas-pressure table (0.1 deg over 720 deg).
 MAX_TABLE_GAP_DEG = 20.0  # Largest angle step of a gas-pressure table, the wrap-around included.
 
 
@@ -31,25 +32,21 @@ def _set(obj, name: str, value) -> None:
     object.__setattr__(obj, name, value)
 
 
-def _check(obj, name: str, lo: float | None, hi: float | None, **kwargs) -> None:
-    """Replace the attribute ``name`` of a frozen dataclass by its checked float value."""
-    _set(obj, name, checks.number(name, getattr(obj, name), lo, hi, **kwargs))
-
-
 @dataclass(frozen=True)
 class Cylinder:
     """One cylinder: where its piston is at TDC, when it fires, its bank and axial position."""
 
-    tdc_deg: float
-    firing_deg: float
-    bank_deg: float = 0.0
-    axial_position_m: float = 0.0
+    tdc_deg: float = fd.number(lo=-720, hi=720, unit="deg", display="deg", label="TDC angle",
+                               help="shaft angle at which this cylinder's piston is at TDC")
+    firing_deg: float = fd.number(lo=0, hi=720, unit="deg", display="deg", label="Firing angle",
+                                  help="shaft angle of firing TDC; equals tdc_deg modulo 360")
+    bank_deg: float = fd.number(0.0, lo=-180, hi=180, unit="deg", display="deg", label="Bank angle",
+                                help="angle of the cylinder axis from vertical, in the direction of rotation")
+    axial_position_m: float = fd.number(0.0, lo=-10, hi=10, unit="m", display="mm", label="Axial position",
+                                        help="position along the crankshaft (moments of free forces)")
 
     def __post_init__(self):
-        _check(self, "tdc_deg", -720, 720, unit="deg")
-        _check(self, "firing_deg", 0, 720, unit="deg")
-        _check(self, "bank_deg", -180, 180, unit="deg")
-        _check(self, "axial_position_m", -10, 10, unit="m")
+        fd.validate(self)
         mismatch = (self.firing_deg - self.tdc_deg) % 360.0
         if min(mismatch, 360.0 - mismatch) > FIRING_TOLERANCE_DEG:
             raise SpecError(
@@ -63,16 +60,14 @@ class Cylinder:
 class Geometry:
     """Slider-crank geometry shared by all cylinders."""
 
-    crank_radius_m: float
-    rod_length_m: float
-    bore_m: float
-    pin_offset_m: float = 0.0
+    crank_radius_m: float = fd.number(lo=0, hi=0.5, lo_open=True, unit="m", display="mm", label="Crank radius r")
+    rod_length_m: float = fd.number(lo=0, hi=2, lo_open=True, unit="m", display="mm", label="Rod length l")
+    bore_m: float = fd.number(lo=0, hi=1, lo_open=True, unit="m", display="mm", label="Bore d")
+    pin_offset_m: float = fd.number(0.0, lo=-0.1, hi=0.1, unit="m", display="mm", label="Pin offset e",
+                                    help="piston-pin offset from the cylinder axis (desaxé)")
 
     def __post_init__(self):
-        _check(self, "crank_radius_m", 0, 0.5, lo_open=True, unit="m")
-        _check(self, "rod_length_m", 0, 2, lo_open=True, unit="m")
-        _check(self, "bore_m", 0, 1, lo_open=True, unit="m")
-        _check(self, "pin_offset_m", -0.1, 0.1, unit="m")
+        fd.validate(self)
         shortest = self.crank_radius_m + abs(self.pin_offset_m)
         if self.rod_length_m <= shortest:
             raise SpecError(
@@ -100,26 +95,23 @@ class Geometry:
 class Masses:
     """Masses and inertias of one cylinder's moving parts (the same for every cylinder)."""
 
-    piston_kg: float
-    rod_kg: float = 0.0
-    rod_inertia_kgm2: float = 0.0
-    rod_cg_from_big_end_m: float = 0.0
-    crank_inertia_kgm2: float
-    crank_rotating_kg: float = 0.0
+    piston_kg: float = fd.number(lo=0, hi=100, unit="kg", display="kg", label="Piston mass m",
+                                 help="piston with pin and rings")
+    rod_kg: float = fd.number(0.0, lo=0, hi=100, unit="kg", display="kg", label="Rod mass")
+    rod_inertia_kgm2: float = fd.number(0.0, lo=0, hi=10, unit="kg m^2", display="kgm2", label="Rod inertia",
+                                        help="about the rod's centre of gravity")
+    rod_cg_from_big_end_m: float = fd.number(0.0, lo=0, hi=2, unit="m", display="mm", label="Rod CG from big end")
+    crank_inertia_kgm2: float = fd.number(lo=0, hi=100, lo_open=True, unit="kg m^2", display="kgm2",
+                                          label="Crank inertia J_C", help="one crank throw about the shaft axis")
+    crank_rotating_kg: float = fd.number(0.0, lo=0, hi=100, unit="kg", display="kg", label="Crank rotating mass",
+                                         help="unbalanced crank mass at the pin radius")
 
     def __post_init__(self):
-        _check(self, "piston_kg", 0, 100, unit="kg")
-        _check(self, "crank_inertia_kgm2", 0, 100, lo_open=True, unit="kg m^2")
-        _check(self, "rod_kg", 0, 100, unit="kg")
-        _check(self, "rod_inertia_kgm2", 0, 10, unit="kg m^2")
-        _check(self, "rod_cg_from_big_end_m", 0, 2, unit="m")
-        _check(self, "crank_rotating_kg", 0, 100, unit="kg")
+        fd.validate(self)
 
 
-def _values(name: str, value, lo: float, hi: float, unit: str) -> tuple[float, ...]:
-    if not isinstance(value, list | tuple):
-        return (checks.number(name, value, lo, hi, unit=unit),)
-    return tuple(checks.number(f"{name}[{i}]", v, lo, hi, unit=unit) for i, v in enumerate(value))
+SECTION_RANGE = {"lo": 1.0, "hi": 1e12}  # Torsional stiffness of one shaft section [Nm/rad].
+DAMPING_RANGE = {"lo": 0.0, "hi": 1e9}  # Viscous damping coefficients [Nm s/rad].
 
 
 @dataclass(frozen=True)
@@ -131,17 +123,18 @@ class Crankshaft:
     :class:`Cranktrain` expands them to full length.
     """
 
-    stiffness_nm_per_rad: tuple[float, ...] = (400000.0,)
-    relative_damping_nms_per_rad: tuple[float, ...] = (2.0,)
-    absolute_damping_nms_per_rad: tuple[float, ...] = (0.0,)
+    stiffness_nm_per_rad: tuple[float, ...] = fd.numbers(
+        (400000.0,), **SECTION_RANGE, unit="Nm/rad", display="knm_rad", label="Stiffness c",
+        help="one per section between neighbouring cranks, or one for all")
+    relative_damping_nms_per_rad: tuple[float, ...] = fd.numbers(
+        (2.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Relative damping b",
+        help="one per section, or one for all")
+    absolute_damping_nms_per_rad: tuple[float, ...] = fd.numbers(
+        (0.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Absolute damping",
+        help="one per crank (to ground), or one for all")
 
     def __post_init__(self):
-        _set(self, "stiffness_nm_per_rad",
-             _values("stiffness_nm_per_rad", self.stiffness_nm_per_rad, 1.0, 1e12, "Nm/rad"))
-        _set(self, "relative_damping_nms_per_rad",
-             _values("relative_damping_nms_per_rad", self.relative_damping_nms_per_rad, 0, 1e9, "Nm s/rad"))
-        _set(self, "absolute_damping_nms_per_rad",
-             _values("absolute_damping_nms_per_rad", self.absolute_damping_nms_per_rad, 0, 1e9, "Nm s/rad"))
+        fd.validate(self)
 
     def expanded(self, n_cranks: int) -> "Crankshaft":
         """The same crankshaft with every list at full length for ``n_cranks`` cranks."""
@@ -168,55 +161,45 @@ def _expand(name: str, values: tuple[float, ...], n: int) -> tuple[float, ...]:
 class Flywheel:
     """Flywheel on crank 1: lumped onto it, or its own inertia behind a shaft section."""
 
-    inertia_kgm2: float = 0.0
-    stiffness_nm_per_rad: float | None = None
+    inertia_kgm2: float = fd.number(0.0, lo=0, hi=1e6, unit="kg m^2", display="kgm2", label="Flywheel inertia J_F")
+    stiffness_nm_per_rad: float | None = fd.number(
+        None, **SECTION_RANGE, unit="Nm/rad", display="knm_rad", nullable=True,
+        label="Flywheel shaft stiffness", help="blank: the flywheel is lumped onto crank 1")
 
     def __post_init__(self):
-        _check(self, "inertia_kgm2", 0, 1e6, unit="kg m^2")
-        if self.stiffness_nm_per_rad is not None:
-            _check(self, "stiffness_nm_per_rad", 1.0, 1e12, unit="Nm/rad")
+        fd.validate(self)
 
 
 @dataclass(frozen=True)
 class Load:
     """Load moment on crank 1, against the direction of rotation."""
 
-    kind: str = "mean_gas"
-    moment_nm: float | None = None
-    coefficient_nms_per_rad: float | None = None
+    kind: str = fd.choice("mean_gas", choices=LOAD_KINDS, label="Load kind",
+                          help="mean_gas: the mean gas moment; constant: a given moment; damping: c * omega")
+    moment_nm: float | None = fd.number(None, lo=-1e6, hi=1e6, unit="Nm", display="nm", nullable=True,
+                                        only_when=("kind", ("constant",)), label="Load moment")
+    coefficient_nms_per_rad: float | None = fd.number(
+        None, lo=0, hi=1e6, unit="Nm s/rad", display="nms_rad", nullable=True, only_when=("kind", ("damping",)),
+        label="Load coefficient", help="load moment per crank angular velocity")
 
     def __post_init__(self):
-        checks.choice("kind", self.kind, LOAD_KINDS)
-        if self.kind == "constant":
-            if self.moment_nm is None:
-                raise SpecError("moment_nm", "is required when kind is 'constant' (range [-1e6, 1e6] Nm)")
-            _check(self, "moment_nm", -1e6, 1e6, unit="Nm")
-        elif self.moment_nm is not None:
-            raise SpecError("moment_nm", f"applies only to kind 'constant', not {self.kind!r}")
-        if self.kind == "damping":
-            if self.coefficient_nms_per_rad is None:
-                raise SpecError("coefficient_nms_per_rad", "is required when kind is 'damping' (range [0, 1e6])")
-            _check(self, "coefficient_nms_per_rad", 0, 1e6, unit="Nm s/rad")
-        elif self.coefficient_nms_per_rad is not None:
-            raise SpecError("coefficient_nms_per_rad", f"applies only to kind 'damping', not {self.kind!r}")
+        fd.validate(self)
 
 
 @dataclass(frozen=True)
 class PressureTable:
     """Absolute cylinder pressure over the cylinder's own cycle at one speed, firing TDC at 360 deg."""
 
-    speed_rpm: float
-    crank_deg: tuple[float, ...]
-    pressure_pa: tuple[float, ...]
+    speed_rpm: float = fd.number(lo=0, hi=MAX_SPEED_RPM, lo_open=True, unit="rpm", display="rpm", label="Speed")
+    crank_deg: tuple[float, ...] = fd.numbers(lo=0, hi=720, unit="deg", display="deg", label="Crank angle",
+                                              scalar=False, max_length=MAX_TABLE_POINTS,
+                                              help="strictly increasing angles of the cylinder's own cycle")
+    pressure_pa: tuple[float, ...] = fd.numbers(lo=0, hi=1e9, lo_open=True, unit="Pa", display="bar",
+                                                scalar=False, max_length=MAX_TABLE_POINTS,
+                                                label="Pressure", help="absolute cylinder pressure, one per angle")
 
     def __post_init__(self):
-        _check(self, "speed_rpm", 0, MAX_SPEED_RPM, lo_open=True, unit="rpm")
-        if not isinstance(self.crank_deg, list | tuple) or not isinstance(self.pressure_pa, list | tuple):
-            raise SpecError("crank_deg", "crank_deg and pressure_pa must be lists of numbers")
-        _set(self, "crank_deg", tuple(checks.number(f"crank_deg[{i}]", v, 0, 720, unit="deg")
-                                      for i, v in enumerate(self.crank_deg)))
-        _set(self, "pressure_pa", tuple(checks.number(f"pressure_pa[{i}]", v, 0, 1e9, lo_open=True, unit="Pa")
-                                        for i, v in enumerate(self.pressure_pa)))
+        fd.validate(self)
         if len(self.crank_deg) < MIN_TABLE_POINTS:
             raise SpecError("crank_deg", f"needs at least {MIN_TABLE_POINTS} points, got {len(self.crank_deg)}")
         if len(self.pressure_pa) != len(self.crank_deg):
@@ -244,16 +227,17 @@ class PressureTable:
 class Gas:
     """Cylinder pressure source: none, the shipped default curve, or the user's tables."""
 
-    kind: str = "default"
-    harmonics: int = 50
-    crankcase_pressure_pa: float = 100000.0
-    tables: tuple[PressureTable, ...] = ()
+    kind: str = fd.choice("default", choices=GAS_KINDS, label="Gas pressure source",
+                          help="default: the shipped curve; table: your tables; none: mass forces only")
+    harmonics: int = fd.integer(50, lo=1, hi=MAX_HARMONICS, label="Fourier harmonics",
+                                help="orders of the Fourier fit of the pressure over the cycle")
+    crankcase_pressure_pa: float = fd.number(100000.0, lo=0, hi=1e7, unit="Pa", display="bar",
+                                             label="Crankcase pressure")
+    tables: tuple[PressureTable, ...] = fd.nested_list(PressureTable, default=(), max_length=100,
+                                                       label="Pressure tables", help="one per speed")
 
     def __post_init__(self):
-        checks.choice("kind", self.kind, GAS_KINDS)
-        _set(self, "harmonics", checks.integer("harmonics", self.harmonics, 1, MAX_HARMONICS))
-        _check(self, "crankcase_pressure_pa", 0, 1e7, unit="Pa")
-        _set(self, "tables", tuple(self.tables))
+        fd.validate(self)
         if self.kind == "table" and not self.tables:
             raise SpecError("tables", "needs at least one table when kind is 'table'")
         if self.kind != "table" and self.tables:
@@ -267,23 +251,22 @@ class Gas:
 class Cranktrain:
     """A whole cranktrain. Lists are normalised on construction (crankshaft lists at full length)."""
 
-    name: str = ""
-    cycle: str = "four_stroke"
-    speed_rpm: float
-    cylinders: tuple[Cylinder, ...]
-    geometry: Geometry
-    masses: Masses
-    crankshaft: Crankshaft = field(default_factory=Crankshaft)
-    flywheel: Flywheel = field(default_factory=Flywheel)
-    load: Load = field(default_factory=Load)
-    gas: Gas = field(default_factory=Gas)
+    name: str = fd.text("", max_length=200, label="Name")
+    cycle: str = fd.choice("four_stroke", choices=CYCLES, label="Working cycle",
+                           help="four-stroke repeats every 720 deg, two-stroke every 360 deg")
+    speed_rpm: float = fd.number(lo=0, hi=MAX_SPEED_RPM, lo_open=True, unit="rpm", display="rpm", label="Speed n",
+                                 help="nominal crank speed")
+    cylinders: tuple[Cylinder, ...] = fd.nested_list(Cylinder, max_length=MAX_CYLINDERS, label="Cylinders",
+                                                     help="numbered from the flywheel end")
+    geometry: Geometry = fd.nested(Geometry, required=True, label="Geometry")
+    masses: Masses = fd.nested(Masses, required=True, label="Masses")
+    crankshaft: Crankshaft = fd.nested(Crankshaft, label="Crankshaft")
+    flywheel: Flywheel = fd.nested(Flywheel, label="Flywheel")
+    load: Load = fd.nested(Load, label="Load")
+    gas: Gas = fd.nested(Gas, label="Gas pressure")
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or len(self.name) > 200:
-            raise SpecError("name", "must be a string of at most 200 characters")
-        checks.choice("cycle", self.cycle, CYCLES)
-        _check(self, "speed_rpm", 0, MAX_SPEED_RPM, lo_open=True, unit="rpm")
-        _set(self, "cylinders", tuple(self.cylinders))
+        fd.validate(self)
         if not 1 <= len(self.cylinders) <= MAX_CYLINDERS:
             raise SpecError("cylinders", f"must hold 1 to {MAX_CYLINDERS} cylinders, got {len(self.cylinders)}")
         for i, cyl in enumerate(self.cylinders):
@@ -339,68 +322,11 @@ class Cranktrain:
         return replace(self, **changes)
 
 
-_NESTED = {
-    "geometry": Geometry,
-    "masses": Masses,
-    "crankshaft": Crankshaft,
-    "flywheel": Flywheel,
-    "load": Load,
-    "gas": Gas,
-}
-
-
-def _build(cls, data, path: str):
-    if not isinstance(data, dict):
-        raise SpecError(path, f"must be an object, got {type(data).__name__}")
-    names = {f.name: f for f in fields(cls)}
-    unknown = sorted(set(data) - set(names))
-    if unknown:
-        raise SpecError(f"{path}.{unknown[0]}" if path else unknown[0],
-                        f"unknown field; allowed: {', '.join(names)}")
-    kwargs = {}
-    for name, value in data.items():
-        sub = f"{path}.{name}" if path else name
-        if cls is Cranktrain and name in _NESTED:
-            value = _build(_NESTED[name], value, sub)
-        elif cls is Cranktrain and name == "cylinders":
-            if not isinstance(value, list | tuple):
-                raise SpecError(sub, "must be a list of cylinders")
-            value = tuple(_build(Cylinder, c, f"{sub}[{i}]") for i, c in enumerate(value))
-        elif cls is Gas and name == "tables":
-            if not isinstance(value, list | tuple):
-                raise SpecError(sub, "must be a list of tables")
-            value = tuple(_build(PressureTable, t, f"{sub}[{i}]") for i, t in enumerate(value))
-        kwargs[name] = value
-    try:
-        return cls(**kwargs)
-    except TypeError as err:
-        missing = [f.name for f in fields(cls) if f.name not in kwargs and _is_required(f)]
-        target = missing[0] if missing else ""
-        raise SpecError(f"{path}.{target}" if path else target, "is required") from err
-    except SpecError as err:
-        if cls is Cranktrain:
-            raise
-        raise err.prefixed(path) if path else err from None
-
-
-def _is_required(f) -> bool:
-    return f.default is MISSING and f.default_factory is MISSING
-
-
 def from_dict(data: dict) -> Cranktrain:
     """Parse the JSON form of a cranktrain; SpecError names the first invalid field."""
-    return _build(Cranktrain, data, "")
-
-
-def _plain(value):
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    if hasattr(value, "__dataclass_fields__"):
-        return {f.name: _plain(getattr(value, f.name)) for f in fields(value)
-                if getattr(value, f.name) is not None}
-    return value
+    return fd.parse(Cranktrain, data)
 
 
 def to_dict(spec: Cranktrain) -> dict:
     """The JSON form of a (normalised) cranktrain; ``from_dict(to_dict(s)) == s``."""
-    return _plain(spec)
+    return fd.plain(spec)

@@ -9,9 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engines.core import options as opt
 from engines.core.results import ModelResult
 from engines.core.signals import free_force_scalars, torque_scalars
-from engines.description import checks
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.gas.pressure import gas_force_n
@@ -25,10 +26,10 @@ class KinetostaticOptions:
     step_deg : shaft-angle step of the grid; must divide the cycle (default 0.5 deg)
     """
 
-    step_deg: float = 0.5
+    step_deg: float = opt.step_deg()
 
     def __post_init__(self):
-        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
+        fd.validate(self)
 
 
 def shaft_grid_deg(spec: Cranktrain, step_deg: float) -> np.ndarray:

@@ -31,9 +31,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from engines.core import options as opt
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
-from engines.description import checks
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.gas.pressure import gas_force_n
 from engines.kinetostatic.forces import cylinder_forces, total_series
@@ -75,12 +76,11 @@ class AnalyticOptions:
     start_deg : shaft angle phi0 where the cycle starts and the initial speed w0 applies (default 0)
     """
 
-    step_deg: float = 0.5
-    start_deg: float = 0.0
+    step_deg: float = opt.step_deg()
+    start_deg: float = opt.start_deg()
 
     def __post_init__(self):
-        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
-        checks.number("start_deg", self.start_deg, -720.0, 720.0, unit="deg")
+        fd.validate(self)
 
 
 @dataclass(frozen=True)

@@ -24,8 +24,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import brentq
 
+from engines.core import options as opt
 from engines.core.results import ModelResult, failed
-from engines.description import checks
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.model import crank_moments_nm
 from engines.rigid_shaft.analytic import (
@@ -61,14 +62,13 @@ class FlywheelSizingOptions:
     step_deg, start_deg : the grid of the analytical dynamics (see ``AnalyticOptions``)
     """
 
-    target_irregularity: float = 1.0 / 200.0
-    step_deg: float = 0.5
-    start_deg: float = 0.0
+    target_irregularity: float = fd.number(1.0 / 200.0, lo=MIN_TARGET, hi=MAX_TARGET, label="Target irregularity",
+                                           help="(w_max - w_min) / w_mean to reach")
+    step_deg: float = opt.step_deg()
+    start_deg: float = opt.start_deg()
 
     def __post_init__(self):
-        checks.number("target_irregularity", self.target_irregularity, MIN_TARGET, MAX_TARGET)
-        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
-        checks.number("start_deg", self.start_deg, -720.0, 720.0, unit="deg")
+        fd.validate(self)
 
 
 def excess_work_j(spec: Cranktrain, points: int = 14400) -> float:

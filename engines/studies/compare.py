@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engines.core import options as opt
 from engines.core.results import ModelResult, failed
 from engines.cranktrain_mbs.model import MbsOptions, run_mbs
-from engines.description import checks
-from engines.description.constants import STATIC_MOMENTS
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic
 from engines.rigid_shaft.analytic import AnalyticOptions, run_analytic
@@ -35,18 +35,15 @@ NEGLIGIBLE_AMPLITUDE = 1e-9  # An MBS amplitude below this (in its unit) makes a
 class CompareOptions:
     """Options of the side-by-side run: the MBS settings, and the frequency model's."""
 
-    steps_per_rev: int = 400
-    settle_cycles: int = 2
-    rho_inf: float = 0.9
-    harmonics: int = 50
-    frahme: bool = True
-    static_moments: str = "include"
+    steps_per_rev: int = opt.steps_per_rev()
+    settle_cycles: int = opt.settle_cycles()
+    rho_inf: float = opt.rho_inf()
+    harmonics: int = opt.harmonics()
+    frahme: bool = opt.frahme()
+    static_moments: str = opt.static_moments()
 
     def __post_init__(self):
-        MbsOptions(steps_per_rev=self.steps_per_rev, settle_cycles=self.settle_cycles, rho_inf=self.rho_inf)
-        checks.boolean("frahme", self.frahme)
-        checks.choice("static_moments", self.static_moments, STATIC_MOMENTS)
-        checks.integer("harmonics", self.harmonics, 1, 360)
+        fd.validate(self)
 
 
 def largest_difference(mbs: np.ndarray, reference: np.ndarray, shaft_deg: np.ndarray) -> dict:

@@ -42,14 +42,16 @@ import re
 import time
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from itertools import product
 
 import numpy as np
 
 from engines.core.results import ModelResult
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain, from_dict, to_dict
 from engines.description.errors import SpecError
+from engines.models import MODELS
 from engines.studies.executors import WorkerDied, make_executor
 
 MAX_POINTS = 20000  # Most points one sweep runs.
@@ -170,24 +172,24 @@ class SweepOptions:
     retries : times a point whose worker died is run again (alone) before it is reported failed
     """
 
-    model: str = "analytic"
-    model_options: dict = field(default_factory=dict)
-    parameters: dict | None = None
-    points: list | None = None
-    metrics: list = field(default_factory=lambda: ["cyclic_irregularity"])
-    executor: str = "auto"
-    workers: int | None = None
-    retries: int = 1
+    model: str = fd.choice("analytic", choices=tuple(m for m in MODELS if m != "sweep"), label="Model",
+                           help="the model run at every point")
+    model_options: dict = fd.mapping(label="Model options", help="that model's options, the same at every point")
+    parameters: dict | None = fd.mapping(nullable=True, label="Parameters",
+                                         help="{path: values}: the full grid (or give points)")
+    points: list | None = fd.json_value(None, label="Points", help="an explicit list of {path: value} objects")
+    metrics: list = fd.json_value(("cyclic_irregularity",), label="Metrics", help="names collected per point")
+    executor: str = fd.choice("auto", choices=EXECUTORS, label="Executor",
+                              help="auto: Dask when CRANKSIM_DASK_SCHEDULER is set, else local processes")
+    workers: int | None = fd.integer(None, lo=1, hi=1024, nullable=True, label="Workers",
+                                     help="local worker processes (default: CRANKSIM_SWEEP_WORKERS or the cores)")
+    retries: int = fd.integer(1, lo=0, hi=10, label="Retries",
+                              help="times a point whose worker died is run again before it is reported failed")
 
     def __post_init__(self):
-        from engines.description import checks
-        from engines.models import MODELS
-
-        if self.model == "sweep" or self.model not in MODELS:
-            known = ", ".join(m for m in MODELS if m != "sweep")
-            raise SpecError("model", f"must be one of {known}, got {self.model!r}")
-        if not isinstance(self.model_options, dict):
-            raise SpecError("model_options", "must be an object of the model's options")
+        fd.validate(self)
+        if isinstance(self.metrics, tuple):
+            object.__setattr__(self, "metrics", list(self.metrics))
         if (self.parameters is None) == (self.points is None):
             raise SpecError("parameters", "give either parameters (a grid) or points (a list), not both or neither")
         if self.points is not None:
@@ -205,10 +207,6 @@ class SweepOptions:
                 raise SpecError(f"metrics[{i}]", "must be a non-empty string")
         if "differences" in self.metrics and self.model != "compare":
             raise SpecError("metrics", f"'differences' is the Table-14 metric of model 'compare', not {self.model!r}")
-        checks.choice("executor", self.executor, EXECUTORS)
-        if self.workers is not None:
-            checks.integer("workers", self.workers, 1, 1024)
-        checks.integer("retries", self.retries, 0, 10)
 
     def point_list(self) -> list[dict]:
         """The points of the sweep, ``[{path: value}]``."""

@@ -26,9 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engines.core import options as opt
 from engines.core.results import ModelResult
 from engines.description import checks
-from engines.description.constants import MAX_HARMONICS, STATIC_MOMENTS
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg
@@ -68,17 +69,15 @@ class FrequencyOptions:
     step_deg : shaft-angle step of the excitation grid and of the synthesised series (must divide the cycle)
     """
 
-    harmonics: int = 50
-    frahme: bool = True
-    inertia_model: str | None = None
-    static_moments: str = "include"
-    step_deg: float = 0.5
+    harmonics: int = opt.harmonics()
+    frahme: bool = opt.frahme()
+    inertia_model: str | None = opt.inertia_model()
+    static_moments: str = opt.static_moments()
+    step_deg: float = opt.step_deg()
 
     def __post_init__(self):
-        checks.integer("harmonics", self.harmonics, 1, MAX_HARMONICS)
+        fd.validate(self)
         resolve_inertia_model(self.frahme, self.inertia_model)
-        checks.choice("static_moments", self.static_moments, STATIC_MOMENTS)
-        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
 
     @property
     def resolved_inertia_model(self) -> str:

@@ -36,9 +36,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engines.core import options as opt
 from engines.core.results import ModelResult
-from engines.description import checks
-from engines.description.constants import MAX_HARMONICS, MAX_SPEED_RPM, STATIC_MOMENTS
+from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.gas.pressure import default_tables, gas_force_n
@@ -61,30 +61,26 @@ class FrequencySweepOptions:
     max_order : highest crankshaft order with its own amplitude arrays
     """
 
-    speed_from_rpm: float = 1000.0
-    speed_to_rpm: float = 7000.0
-    speed_step_rpm: float = 10.0
-    harmonics: int = 50
-    frahme: bool = True
-    inertia_model: str | None = None
-    static_moments: str = "include"
-    step_deg: float = 0.5
-    max_order: float = 12.0
+    speed_from_rpm: float = opt.speed_rpm(1000.0, "Sweep from")
+    speed_to_rpm: float = opt.speed_rpm(7000.0, "Sweep to")
+    speed_step_rpm: float = opt.speed_rpm(10.0, "Sweep step")
+    harmonics: int = opt.harmonics()
+    frahme: bool = opt.frahme()
+    inertia_model: str | None = opt.inertia_model()
+    static_moments: str = opt.static_moments()
+    step_deg: float = opt.step_deg()
+    max_order: float = fd.number(12.0, lo=0.5, hi=100.0, label="Highest order",
+                                 help="highest crankshaft order with its own amplitude arrays")
 
     def __post_init__(self):
-        lo = checks.number("speed_from_rpm", self.speed_from_rpm, 0, MAX_SPEED_RPM, lo_open=True, unit="rpm")
-        hi = checks.number("speed_to_rpm", self.speed_to_rpm, 0, MAX_SPEED_RPM, lo_open=True, unit="rpm")
-        step = checks.number("speed_step_rpm", self.speed_step_rpm, 0, MAX_SPEED_RPM, lo_open=True, unit="rpm")
+        fd.validate(self)
+        lo, hi, step = self.speed_from_rpm, self.speed_to_rpm, self.speed_step_rpm
         if hi < lo:
             raise SpecError("speed_to_rpm", f"must not be below speed_from_rpm = {lo:g} rpm, got {hi:g}")
         if (hi - lo) / step + 1 > MAX_SPEEDS:
             raise SpecError("speed_step_rpm", f"gives more than {MAX_SPEEDS} speeds; take a step of at least"
                                               f" {(hi - lo) / (MAX_SPEEDS - 1):.4g} rpm")
-        checks.integer("harmonics", self.harmonics, 1, MAX_HARMONICS)
         resolve_inertia_model(self.frahme, self.inertia_model)
-        checks.choice("static_moments", self.static_moments, STATIC_MOMENTS)
-        checks.number("step_deg", self.step_deg, 0.01, 10.0, unit="deg")
-        checks.number("max_order", self.max_order, 0.5, 100.0)
 
     def speeds_rpm(self) -> np.ndarray:
         count = math.floor((self.speed_to_rpm - self.speed_from_rpm) / self.speed_step_rpm + 1e-9) + 1

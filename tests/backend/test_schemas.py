@@ -22,7 +22,7 @@ def test_schema_mirrors_the_dataclass(schema):
         elif f.default is not MISSING and not isinstance(f.default, tuple):
             assert model_field.default == f.default, f.name
         elif isinstance(f.default, tuple):
-            assert tuple(model_field.default) == f.default, f.name
+            assert tuple(model_field.get_default(call_default_factory=True)) == f.default, f.name
     assert schema.model_config["extra"] == "forbid"
 
 

@@ -1,14 +1,22 @@
 from fastapi import APIRouter
+from pydantic import JsonValue
 
 from backend.core.errors import spec_error
 from backend.schemas.description import CranktrainIn
 from backend.schemas.errors import responses
 from backend.schemas.info import ValidatePublic
 from engines.derived import derived_quantities
-from engines.description.cranktrain import from_dict, to_dict
+from engines.description.cranktrain import Cranktrain, from_dict, to_dict
 from engines.description.errors import SpecError
+from engines.description.schema import json_schema
 
 router = APIRouter(tags=["validate"])
+
+
+@router.get("/schema", response_model=dict[str, JsonValue])
+def description_schema():
+    """The JSON Schema of the cranktrain description: every field's range, unit, default and help."""
+    return json_schema(Cranktrain)
 
 
 @router.post("/validate", response_model=ValidatePublic, response_model_exclude_none=True,
