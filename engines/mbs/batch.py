@@ -18,9 +18,9 @@ import numpy as np
 from .constants import NEWTON_RTOL
 from .generalized_alpha import SingularSystemError, consistent_initial_state
 from .integrator import compiled_module, numba_available, simulate
-from .system import Assembly, MultibodySystem
+from .system import TOPOLOGY_TABLES, Assembly, MultibodySystem
 
-SHARED_TABLES = ("c_type", "c_idx", "c_row", "c_neq", "f_type", "f_law", "f_idx", "f_lidx")  # must agree
+SHARED_TABLES = TOPOLOGY_TABLES  # must agree between the variants
 
 
 def simulate_batch(

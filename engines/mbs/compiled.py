@@ -20,12 +20,13 @@ import numpy as np
 from numba import njit, prange
 from numba.extending import register_jitable
 
+from . import banded
+from .banded import add_entry, bordered_factor, bordered_solve, clear, set_dense
 from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, LAW_FOURIER, PATH_COMPILED
 from .generalized_alpha import (
     DIVERGENCE_RATE,
     NEWTON_MAXITER,
     REFRESH_RATE,
-    SINGULAR_RCOND,
     chung_hulbert,
     fixed_steps,
     starting_acceleration,
@@ -37,71 +38,17 @@ PROGRESS_CHUNK = 2000  # Most steps between progress callbacks ...
 PROGRESS_CALLS = 50  # ... which come at least this often per run (chunks of >= MIN_CHUNK steps).
 MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
 
-for _kernel in (constraint_kernel, force_kernel, fourier_law):  # the element equations, compiled inline
+for _kernel in (constraint_kernel, force_kernel, fourier_law, banded.dense_factor, banded.dense_solve,
+                banded.band_factor, banded.band_solve, clear, add_entry, bordered_factor, bordered_solve,
+                set_dense):  # element equations and LU kernels, compiled inline
     register_jitable(_kernel)
 
 
 @njit(cache=True)
-def lu_factor(A, piv):
-    """In-place LU with partial pivoting; False if a pivot is below SINGULAR_RCOND * max pivot."""
-    N = A.shape[0]
-    biggest = 0.0
-    for k in range(N):
-        p = k
-        best = abs(A[k, k])
-        for i in range(k + 1, N):
-            if abs(A[i, k]) > best:
-                best = abs(A[i, k])
-                p = i
-        piv[k] = p
-        if p != k:
-            for j in range(N):
-                tmp = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = tmp
-        pivot = A[k, k]
-        if abs(pivot) > biggest:
-            biggest = abs(pivot)
-        if pivot == 0.0 or not np.isfinite(pivot):
-            return False
-        for i in range(k + 1, N):
-            f = A[i, k] / pivot
-            A[i, k] = f
-            if f != 0.0:
-                for j in range(k + 1, N):
-                    A[i, j] -= f * A[k, j]
-    for k in range(N):
-        if abs(A[k, k]) <= SINGULAR_RCOND * biggest:
-            return False
-    return True
-
-
-@njit(cache=True)
-def lu_solve(LU, piv, b):
-    """Solve in place ``A x = b`` with the factors of ``lu_factor``."""
-    N = LU.shape[0]
-    for k in range(N):
-        p = piv[k]
-        if p != k:
-            tmp = b[k]
-            b[k] = b[p]
-            b[p] = tmp
-    for i in range(N):
-        s = b[i]
-        for j in range(i):
-            s -= LU[i, j] * b[j]
-        b[i] = s
-    for i in range(N - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, N):
-            s -= LU[i, j] * b[j]
-        b[i] = s / LU[i, i]
-
-
-@njit(cache=True)
 def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-              q, v, qdd, lam, t, bp, gp, res, S, build, work):
-    """Residual ``[M qdd + G^T lam - f; g / bp]`` and, if ``build``, the iteration matrix S."""
+              q, v, qdd, lam, t, bp, gp, res, mat, build, work):
+    """Residual ``[M qdd + G^T lam - f; g / bp]`` and, if ``build``, the iteration matrix into the
+    storage ``mat = (AB, C, D, E, pos, lay)`` of ``banded``."""
     n = mass.shape[0]
     qpad, vpad, qe, ve, ge, Ge, He, gte, Qe, Kq, Kv, U = work
     for k in range(n):
@@ -110,10 +57,11 @@ def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_i
         res[k] = mass[k] * qdd[k] - grav[k]
     qpad[n] = 0.0
     vpad[n] = 0.0
+    AB, C, D, E, pos, lay = mat
     if build:
-        S[:, :] = 0.0
+        clear(AB, C, D, E, lay)
         for k in range(n):
-            S[k, k] = mass[k]
+            add_entry(AB, C, D, E, pos, lay, k, k, mass[k])
     for e in range(c_type.shape[0]):
         neq = c_neq[e]
         row = c_row[e]
@@ -132,12 +80,12 @@ def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_i
                 if ia < n:
                     res[ia] += Ge[k, a] * lk
                     if build:
-                        S[n + row + k, ia] += Ge[k, a]
-                        S[ia, n + row + k] += Ge[k, a]
+                        add_entry(AB, C, D, E, pos, lay, n + row + k, ia, Ge[k, a])
+                        add_entry(AB, C, D, E, pos, lay, ia, n + row + k, Ge[k, a])
                         for b in range(6):
                             ib = c_idx[e, b]
                             if ib < n:
-                                S[ia, ib] += bp * lk * He[k, a, b]
+                                add_entry(AB, C, D, E, pos, lay, ia, ib, bp * lk * He[k, a, b])
     for e in range(f_type.shape[0]):
         for a in range(6):
             qe[a] = qpad[f_idx[e, a]]
@@ -160,23 +108,27 @@ def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_i
                     for b in range(6):
                         ib = f_idx[e, b]
                         if ib < n:
-                            S[ia, ib] -= bp * Kq[a, b] + gp * Kv[a, b]
+                            add_entry(AB, C, D, E, pos, lay, ia, ib, -(bp * Kq[a, b] + gp * Kv[a, b]))
                     if ref < n:
-                        S[ia, ref] -= bp * U[a] * slope
+                        add_entry(AB, C, D, E, pos, lay, ia, ref, -bp * U[a] * slope)
 
 
 @njit(cache=True)
 def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-            coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
-            out_q, out_v, out_qdd, out_lam, stats):
+            coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, AB, C, D, E, pos, lay,
+            piv, out_q, out_v, out_qdd, out_lam, stats):
     """Advance ``nsteps`` fixed steps in place; return ``(code, steps_done, rows_written)``.
 
     coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol); flags = (have_prev, lu_valid,
     refresh); stats += (newton iterations, factorizations, steps). The outputs get the state
     after every ``store_every``-th step and after the last one, rows written from 0 on.
+    ``AB, C, D, E, pos, lay, piv``: the iteration matrix in its layout (``banded``); a singular band
+    block switches ``pos, lay`` to dense for the rest of the run.
     """
     n = mass.shape[0]
-    N = S.shape[0]
+    N = pos.shape[0]
+    mat = (AB, C, D, E, pos, lay)
+    sol = np.zeros(N)
     am, af, beta, gamma, h, atol, rtol = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
     gp = h * gamma * (1.0 - af) / (1.0 - am)
@@ -207,10 +159,16 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             fresh = False
             if not flags[1] or flags[2]:
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, S, True, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, work)
                 stats[1] += 1
                 flags[2] = 0
-                if not lu_factor(S, piv):
+                ok = bordered_factor(AB, C, D, E, lay, piv, sol)
+                if not ok and lay[0] > 0:
+                    set_dense(pos, lay)
+                    _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
+                              f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, work)
+                    ok = bordered_factor(AB, C, D, E, lay, piv, sol)
+                if not ok:
                     flags[1] = 0
                     return CODE_SINGULAR, step, rows
                 flags[1] = 1
@@ -221,13 +179,13 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             finite = True
             for _ in range(NEWTON_MAXITER):
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, S, False, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, False, work)
                 for k in range(N):
                     if not np.isfinite(res[k]):
                         finite = False
                 if not finite:
                     break
-                lu_solve(S, piv, res)
+                bordered_solve(AB, C, D, E, lay, pos, piv, res, sol)
                 stats[0] += 1
                 big = 0.0
                 moved = 0.0
@@ -287,16 +245,16 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
 
 @njit(cache=True, parallel=True)
 def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-                  coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv,
-                  out_q, out_v, out_qdd, out_lam, stats, codes, done, written):
+                  coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, AB, C, D, E, pos, lay,
+                  piv, out_q, out_v, out_qdd, out_lam, stats, codes, done, written):
     """``advance`` for V variants at once: every array gains a leading axis of length V
     (``c_type``, ``c_idx``, ``c_row``, ``c_neq``, ``f_type``, ``f_law``, ``f_idx``, ``coef`` and
     ``t0`` are shared)."""
     for k in prange(mass.shape[0]):
         code, steps, rows = advance(mass[k], grav[k], c_type, c_idx, c_row, c_neq, c_par[k], f_type, f_law,
                                     f_idx, f_par[k], f_lidx, f_ldata[k], coef, t0, nsteps, store_every, q[k], v[k],
-                                    a[k], qdd[k], lam[k], qdd_prev[k], lam_prev[k], flags[k], S[k], piv[k],
-                                    out_q[k], out_v[k], out_qdd[k], out_lam[k], stats[k])
+                                    a[k], qdd[k], lam[k], qdd_prev[k], lam_prev[k], flags[k], AB[k], C[k], D[k],
+                                    E[k], pos[k], lay[k], piv[k], out_q[k], out_v[k], out_qdd[k], out_lam[k], stats[k])
         codes[k] = code
         done[k] = steps
         written[k] = rows
@@ -328,56 +286,65 @@ def _reactions(c_type, c_idx, c_row, c_neq, c_par, q, lam, out):
 
 @njit(cache=True)
 def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-             t, q, v, out_v, out_a, out_lam):
-    """Index-1 velocities, accelerations and multipliers at every row (see ``consistent_rows``)."""
+             t, q, v, out_v, out_a, out_lam, AB, C, D, E, pos, lay):
+    """Index-1 velocities, accelerations and multipliers at every row (see ``consistent_rows``); the
+    matrix ``[[M, G^T], [G, 0]]`` in the layout of the iteration matrix (its pattern is a subset)."""
     n = mass.shape[0]
     N = n + out_lam.shape[1]
+    mat = (AB, C, D, E, pos, lay)
+    sol = np.zeros(N)
     work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
             np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6))
     qpad, vpad, qe, ve, ge, Ge, He, gte = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
-    S = np.zeros((N, N))
     piv = np.zeros(N, dtype=np.int64)
     rhs = np.zeros(N)
     res = np.zeros(N)
     zeros_n = np.zeros(n)
     zeros_m = np.zeros(N - n)
     for s in range(q.shape[0]):
-        S[:, :] = 0.0
         for k in range(n):
-            S[k, k] = mass[k]
-            rhs[k] = mass[k] * v[s, k]
             qpad[k] = q[s, k]
         qpad[n] = 0.0
-        for e in range(c_type.shape[0]):
-            for a in range(6):
-                qe[a] = qpad[c_idx[e, a]]
-            ge[:] = 0.0
-            Ge[:, :] = 0.0
-            He[:, :, :] = 0.0
-            gte[:] = 0.0
-            constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
-            for k in range(c_neq[e]):
-                r = n + c_row[e] + k
-                rhs[r] = -gte[k]
+        ok = False
+        for _ in range(2):  # the second time dense, if the band block was singular
+            clear(AB, C, D, E, lay)
+            for k in range(n):
+                add_entry(AB, C, D, E, pos, lay, k, k, mass[k])
+                rhs[k] = mass[k] * v[s, k]
+            for e in range(c_type.shape[0]):
                 for a in range(6):
-                    ia = c_idx[e, a]
-                    if ia < n:
-                        S[r, ia] += Ge[k, a]
-                        S[ia, r] += Ge[k, a]
-        if not lu_factor(S, piv):
+                    qe[a] = qpad[c_idx[e, a]]
+                ge[:] = 0.0
+                Ge[:, :] = 0.0
+                He[:, :, :] = 0.0
+                gte[:] = 0.0
+                constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
+                for k in range(c_neq[e]):
+                    r = n + c_row[e] + k
+                    rhs[r] = -gte[k]
+                    for a in range(6):
+                        ia = c_idx[e, a]
+                        if ia < n:
+                            add_entry(AB, C, D, E, pos, lay, r, ia, Ge[k, a])
+                            add_entry(AB, C, D, E, pos, lay, ia, r, Ge[k, a])
+            ok = bordered_factor(AB, C, D, E, lay, piv, sol)
+            if ok or lay[0] == 0:
+                break
+            set_dense(pos, lay)
+        if not ok:
             for k in range(n):
                 out_v[s, k] = np.nan
                 out_a[s, k] = np.nan
             out_lam[s, :] = np.nan
             continue
-        lu_solve(S, piv, rhs)
+        bordered_solve(AB, C, D, E, lay, pos, piv, rhs, sol)
         for k in range(n):
             out_v[s, k] = rhs[k]
             vpad[k] = rhs[k]
         vpad[n] = 0.0
         # forces at the projected velocities: _evaluate with qdd = lam = 0 leaves res[:n] = -f
         _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, S, False, work)
+                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, mat, False, work)
         for k in range(n):
             rhs[k] = -res[k]
         for e in range(c_type.shape[0]):
@@ -392,7 +359,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
                     for b in range(6):
                         conv += ve[a] * He[k, a, b] * ve[b]
                 rhs[n + c_row[e] + k] = -conv
-        lu_solve(S, piv, rhs)
+        bordered_solve(AB, C, D, E, lay, pos, piv, rhs, sol)
         for k in range(n):
             out_a[s, k] = rhs[k]
         for k in range(N - n):
@@ -406,7 +373,8 @@ def compiled_consistent_rows(assembly, t, q, v):
     v = np.ascontiguousarray(v, dtype=float)
     out_v, out_a = np.empty_like(q), np.empty_like(q)
     out_lam = np.empty((q.shape[0], assembly.m))
-    _recover(*tables(assembly), t, q, v, out_v, out_a, out_lam)
+    layout = assembly.layout
+    _recover(*tables(assembly), t, q, v, out_v, out_a, out_lam, *layout.storage(), layout.pos.copy(), layout.lay())
     return out_v, out_a, out_lam
 
 
@@ -426,12 +394,13 @@ def tables(assembly):
             assembly.f_lidx, assembly.f_ldata)
 
 
-def new_workspace(assembly, state, a0):
-    """Mutable state arrays of ``advance``: q, v, a, qdd, lam, qdd_prev, lam_prev, flags, S, piv."""
+def new_workspace(assembly, state, a0, layout=None):
+    """Mutable state arrays of ``advance``: q, v, a, qdd, lam, qdd_prev, lam_prev, flags, then the
+    iteration matrix in ``layout`` (default ``assembly.layout``): AB, C, D, E, pos, lay, piv."""
     q, v, qdd, lam = (np.array(x, dtype=float) for x in state)
-    N = assembly.n + assembly.m
-    return [q, v, np.array(a0, dtype=float), qdd, lam, qdd.copy(), lam.copy(),
-            np.zeros(3, dtype=np.int64), np.zeros((N, N)), np.zeros(N, dtype=np.int64)]
+    layout = assembly.layout if layout is None else layout
+    return [q, v, np.array(a0, dtype=float), qdd, lam, qdd.copy(), lam.copy(), np.zeros(3, dtype=np.int64),
+            *layout.storage(), layout.pos.copy(), layout.lay(), np.zeros(layout.size, dtype=np.int64)]
 
 
 def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note):
@@ -494,7 +463,7 @@ def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, r
     for k, asm in enumerate(assemblies):
         st = states[k]
         a0 = np.zeros(n) if k in failed else starting_acceleration(asm, t_start, st[0], st[1], st[2], (am - af) * h)
-        workspaces.append(new_workspace(asm, st, a0))
+        workspaces.append(new_workspace(asm, st, a0, ref.layout))
     stack = [np.stack([ws[i] for ws in workspaces]) for i in range(len(workspaces[0]))]
     mass = np.stack([a.mass for a in assemblies])
     grav = np.stack([a.gravity_force for a in assemblies])

@@ -23,6 +23,13 @@ NUMBA_SWITCH = "CRANKSIM_NUMBA"  # Environment variable: "0" (or "false", "no", 
 NUMBA_OFF_VALUES = ("0", "false", "no", "off")  # Values of NUMBA_SWITCH that switch the compiled path off.
 
 TIME_EPS = 1e-12  # Relative slack when comparing times (both paths, the batch mode).
+SINGULAR_RCOND = 1e-14  # Reciprocal pivot ratio below which a factorization counts as singular.
+
+# Layout of the Newton iteration matrix (structure.py chooses, banded.py factorizes).
+STRUCTURE_AUTO = "auto"  # Banded with a border when the estimated cost is clearly lower, else dense.
+STRUCTURE_DENSE = "dense"  # Dense LU with partial pivoting in the order of the unknowns.
+STRUCTURE_BANDED = "banded"  # Bordered band LU in a bandwidth-reducing order (forced, even if slower).
+STRUCTURES = (STRUCTURE_AUTO, STRUCTURE_DENSE, STRUCTURE_BANDED)
 
 # Integer codes of the constraint kernels (joints.py builds them, kernels.py evaluates them).
 C_REVOLUTE = 0  # Coincident points: 2 equations.

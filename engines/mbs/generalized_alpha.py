@@ -33,9 +33,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import LinAlgWarning, lu_factor, lu_solve
+from scipy.linalg import lu_solve
 
 from .constants import TIME_EPS
+from .structure import Factorization, SingularSystemError, dense_lu
 
 NEWTON_MAXITER = 8  # Maximum Newton iterations in one attempt of a step.
 REFRESH_RATE = 0.3  # Refactorize at the next step if the contraction rate exceeded this.
@@ -43,7 +44,6 @@ REFRESH_ITERATIONS = 4  # ... or if a step needed more iterations than this.
 DIVERGENCE_RATE = 0.9  # An increment ratio above this means the iteration does not contract.
 PROJECTION_TOL = 1e-12  # Constraint residual to which initial positions are projected [m, rad].
 PROJECTION_MAXITER = 20  # Gauss-Newton iterations of that projection.
-SINGULAR_RCOND = 1e-14  # Reciprocal pivot ratio below which a factorization counts as singular.
 
 
 def fixed_steps(t0, t_end, step):
@@ -65,26 +65,6 @@ def chung_hulbert(rho_inf: float) -> tuple[float, float, float, float]:
     return alpha_m, alpha_f, beta, gamma
 
 
-class SingularSystemError(Exception):
-    """Raised inside the engine when the (augmented) iteration matrix is singular."""
-
-
-def _factor(S):
-    with np.errstate(all="ignore"):
-        import warnings
-
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", LinAlgWarning)
-            try:
-                lu, piv = lu_factor(S, check_finite=False)
-            except (LinAlgWarning, ValueError):
-                raise SingularSystemError from None
-    diag = np.abs(np.diag(lu))
-    if not np.all(np.isfinite(diag)) or diag.min() <= SINGULAR_RCOND * max(diag.max(), 1e-300):
-        raise SingularSystemError
-    return lu, piv
-
-
 def augmented_solve(top_left, G, rhs_top, rhs_bottom):
     """Solve ``[[A, G^T], [G, 0]] [x; y] = [rhs_top; rhs_bottom]``; raise SingularSystemError."""
     n, m = top_left.shape[0], G.shape[0]
@@ -92,7 +72,7 @@ def augmented_solve(top_left, G, rhs_top, rhs_bottom):
     S[:n, :n] = top_left
     S[:n, n:] = G.T
     S[n:, :n] = G
-    lu = _factor(S)
+    lu = dense_lu(S)
     x = lu_solve(lu, np.concatenate([rhs_top, rhs_bottom]), check_finite=False)
     return x[:n], x[n:]
 
@@ -155,14 +135,14 @@ def consistent_rows(assembly, t, q, v):
         S[:n, n:] = G.T
         S[n:, :n] = G
         try:
-            lu = _factor(S)
+            lu = Factorization(S, assembly.layout)
         except SingularSystemError:
             out_v[i], out_a[i], out_lam[i] = np.nan, np.nan, np.nan
             continue
-        vi = lu_solve(lu, np.concatenate([mass * v[i], -gt]), check_finite=False)[:n]
+        vi = lu.solve(np.concatenate([mass * v[i], -gt]))[:n]
         _, _, _, _, conv = assembly.constraints(q[i], t[i], v=vi)
         f, _, _ = assembly.forces(q[i], vi, t[i])
-        x = lu_solve(lu, np.concatenate([f, -conv]), check_finite=False)
+        x = lu.solve(np.concatenate([f, -conv]))
         out_v[i], out_a[i], out_lam[i] = vi, x[:n], x[n:]
     return out_v, out_a, out_lam
 
@@ -235,7 +215,7 @@ class GeneralizedAlphaStepper:
         S[:n, :n] = np.diag(self.mass) - gp * dfdv + bp * (K - dfdq)
         S[:n, n:] = G.T
         S[n:, :n] = G
-        self.lu = _factor(S)
+        self.lu = Factorization(S, asm.layout)
         self.lu_h = h
         self.refresh = False
         self.factorizations += 1
@@ -267,7 +247,7 @@ class GeneralizedAlphaStepper:
                 if not np.all(np.isfinite(res)):
                     reason = "residual is not finite"
                     break
-                dx = -lu_solve(self.lu, res, check_finite=False)
+                dx = -self.lu.solve(res)
                 self.newton_iterations += 1
                 dqdd = dx[:n]
                 qdd += dqdd

@@ -32,12 +32,17 @@ from .constants import (
     GROUND,
     LAW_FOURIER,
     LAW_INDEX_COLUMNS,
+    STRUCTURE_AUTO,
+    STRUCTURES,
 )
 from .forces import FORCE_TYPES
 from .joints import JOINT_TYPES, DistanceConstraint
 from .kernels import constraint_kernel, force_kernel, fourier_law
+from .structure import Layout, choose_layout
 
 COORDINATE_NAMES = ("x", "y", "theta")  # Order of a body's coordinates.
+TOPOLOGY_TABLES = ("c_type", "c_idx", "c_row", "c_neq", "f_type", "f_law", "f_idx", "f_lidx")  # The
+# tables that fix the pattern of the iteration matrix (variants of one model share them).
 
 
 class MultibodySystem:
@@ -103,11 +108,14 @@ class MultibodySystem:
             raise ValueError(f"coordinate must be one of {COORDINATE_NAMES}, got {coordinate!r}")
         return COORDINATES_PER_BODY * names.index(body) + COORDINATE_NAMES.index(coordinate)
 
-    def assemble(self) -> Assembly:
-        """Build the element tables (defaults resolved from the initial poses)."""
+    def assemble(self, structure: str = STRUCTURE_AUTO) -> Assembly:
+        """Build the element tables (defaults resolved from the initial poses); ``structure`` picks the
+        factorization of the iteration matrix (``constants.STRUCTURES``, ``structure.choose_layout``)."""
         if not self.bodies:
             raise ValueError("the system has no bodies")
-        return Assembly.from_system(self)
+        if structure not in STRUCTURES:
+            raise ValueError(f"structure must be one of {STRUCTURES}, got {structure!r}")
+        return Assembly.from_system(self, structure)
 
 
 def _pose(system, name):
@@ -139,6 +147,8 @@ class Assembly:
     f_ldata: np.ndarray = None  # (K,) side table of the law data (kernels.fourier_law layout)
     user_functions: tuple = field(default=())  # (F,) callable or None
     coordinate_index: dict = field(default_factory=dict)  # (body, coordinate) -> index
+    structure: str = STRUCTURE_AUTO  # requested layout of the iteration matrix (constants.STRUCTURES)
+    _layout: Layout | None = field(default=None, repr=False)  # chosen on first use
 
     @property
     def n(self) -> int:
@@ -156,11 +166,24 @@ class Assembly:
             self.f_ldata = np.zeros(1)
 
     @property
+    def layout(self) -> Layout:
+        """Order and factorization of the iteration matrix (``structure.choose_layout``, once)."""
+        if self._layout is None:
+            self._layout = choose_layout(self, self.structure)
+        return self._layout
+
+    def with_structure(self, structure: str) -> Assembly:
+        """Copy whose iteration matrix is factorized in the layout ``structure`` (constants.STRUCTURES)."""
+        if structure not in STRUCTURES:
+            raise ValueError(f"structure must be one of {STRUCTURES}, got {structure!r}")
+        return Assembly(**dict(self.__dict__, structure=structure, _layout=None))
+
+    @property
     def has_user_functions(self) -> bool:
         return any(f is not None for f in self.user_functions)
 
     @classmethod
-    def from_system(cls, system: MultibodySystem) -> Assembly:
+    def from_system(cls, system: MultibodySystem, structure: str = STRUCTURE_AUTO) -> Assembly:
         names = list(system.bodies)
         n = COORDINATES_PER_BODY * len(names)
 
@@ -227,6 +250,7 @@ class Assembly:
             f_ldata=np.array(law_data, dtype=float),
             user_functions=tuple(r[4] for r in f_rows),
             coordinate_index=coordinate_index,
+            structure=structure,
         )
 
     # ---- numpy-path evaluation -------------------------------------------------------------
@@ -311,4 +335,6 @@ class Assembly:
             if isinstance(old, np.ndarray) and new.shape != old.shape:
                 raise ValueError(f"{key} must have shape {old.shape}, got {new.shape}")
             values[key] = new
+            if key in TOPOLOGY_TABLES:
+                values["_layout"] = None
         return Assembly(**values)
