@@ -41,14 +41,10 @@ from functools import partial
 
 import numpy as np
 
-from engines.cranktrain_mbs.model import (
-    MbsOptions,
-    RunupOptions,
-    build_model,
-    initial_speed_rad_s,
-    run_mbs,
-    run_mbs_runup,
-)
+from engines.cranktrain_mbs.assembly import build_model
+from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
+from engines.cranktrain_mbs.runup import run_mbs_runup
+from engines.cranktrain_mbs.steady import initial_speed_rad_s, run_mbs
 from engines.mbs import (
     GROUND,
     DistanceConstraint,

@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from engines.core import loads
+from engines.core.units import rad_s_to_rpm
 from engines.description.cranktrain import Cranktrain
 from engines.gas.pressure import mean_gas_moment_nm
 
@@ -21,18 +23,6 @@ log = logging.getLogger("cranksim.api")
 
 FRAHME = "frahme"  # Inertia model of engines.torsion.chain for the reported Frahme inertias.
 CRITICAL_GRID_STEP_DEG = 0.5  # Reported step the analytic model's fine grid is derived from.
-
-
-def load_moment_nm(spec: Cranktrain, mean_total_nm: float) -> float:
-    """The load moment at the nominal speed for each load kind of the description."""
-    load = spec.load
-    if load.kind == "mean_gas":
-        return mean_total_nm
-    if load.kind == "constant":
-        return float(load.moment_nm)
-    if load.kind == "damping":
-        return float(load.coefficient_nms_per_rad) * spec.omega_rad_s
-    return 0.0
 
 
 def _finite_list(values) -> list[float] | None:
@@ -54,7 +44,7 @@ def critical_speed_rpm(spec: Cranktrain) -> float | None:
     except Exception:  # an optional quantity must not fail the validation
         log.debug("critical speed failed", exc_info=True)
         return None
-    rpm = float(omega) * 30.0 / math.pi
+    rpm = float(rad_s_to_rpm(omega))
     return rpm if math.isfinite(rpm) else None
 
 
@@ -85,7 +75,7 @@ def derived_quantities(spec: Cranktrain) -> dict:
         "stroke_m": g.stroke_m,
         "oscillating_mass_kg": spec.oscillating_mass_kg,
         "mean_gas_moment_nm": {"per_cylinder": per_cylinder, "total": total},
-        "load_moment_nm": load_moment_nm(spec, total),
+        "load_moment_nm": float(loads.mean_moment_nm(spec.load, total, spec.speed_rpm)),
     }
     critical = critical_speed_rpm(spec)
     if critical is not None:

@@ -5,9 +5,9 @@ Shared data of all cases (Tables 4, 6, 8, 10, 13): piston 0.5 kg, crank throw 45
 relative damping, 4000 rpm, flywheel 1 kg m^2 unless the thesis says otherwise.
 """
 
-import math
 from collections.abc import Callable
 
+from engines.core.units import rpm_to_rad_s
 from engines.description.cranktrain import (
     Crankshaft,
     Cranktrain,
@@ -98,7 +98,7 @@ def thesis_1cyl_gas() -> Cranktrain:
     The thesis' load coefficient (0.10577 Nm s/rad) balances its measured curve; ours balances
     the shipped curve (mean gas moment 45.50 Nm at 4000 rpm) at the nominal speed.
     """
-    omega = THESIS_SPEED_RPM * math.pi / 30.0
+    omega = rpm_to_rad_s(THESIS_SPEED_RPM)
     load = Load(kind="damping", coefficient_nms_per_rad=round(THESIS_MEAN_GAS_MOMENT_NM / omega, 6))
     return _thesis_case("one-cylinder with gas, thesis 5.3", ONE_CYLINDER, load, "default")
 

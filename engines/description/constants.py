@@ -10,7 +10,6 @@ LOAD_KINDS = ("mean_gas", "constant", "damping", "none")  # Load moment on crank
 GAS_KINDS = ("none", "default", "table")  # Source of the cylinder pressure.
 STATIC_MOMENTS = ("include", "exclude")  # Order-0 handling in the frequency-domain model.
 INERTIA_MODELS = ("frahme", "exact_mean", "crank_only")  # Crank inertia of the equivalent torsional model.
-RESULT_FORMATS = ("json", "csv")  # Output formats of a result.
 
 MAX_CYLINDERS = 24  # Largest engine the description accepts.
 MAX_SPEED_RPM = 30000.0  # Highest nominal crank speed accepted.

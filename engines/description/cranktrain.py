@@ -10,6 +10,7 @@ the flywheel. Crank angle of cylinder k (measured from its own cylinder axis) is
 import math
 from dataclasses import dataclass, replace
 
+from engines.core.units import rpm_to_rad_s
 from engines.description import fields as fd
 from engines.description.constants import (
     CYCLE_DEG,
@@ -299,7 +300,7 @@ class Cranktrain:
     @property
     def omega_rad_s(self) -> float:
         """Nominal crank speed."""
-        return self.speed_rpm * math.pi / 30.0
+        return rpm_to_rad_s(self.speed_rpm)
 
     @property
     def oscillating_mass_kg(self) -> float:

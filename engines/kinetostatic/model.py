@@ -12,6 +12,7 @@ import numpy as np
 from engines.core import options as opt
 from engines.core.results import ModelResult
 from engines.core.signals import free_force_scalars, torque_scalars
+from engines.core.units import rpm_to_rad_s
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
@@ -70,7 +71,7 @@ def crank_moments_nm(spec: Cranktrain, shaft_deg: np.ndarray, speed_rpm: float |
     """Kinetostatic moment on every crank at constant speed, shape (n_cylinders, n): the excitation of
     the torsional model."""
     speed = spec.speed_rpm if speed_rpm is None else speed_rpm
-    omega = speed * np.pi / 30.0
+    omega = rpm_to_rad_s(speed)
     forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg, speed))
     return forces.crank_moment_nm
 

@@ -31,9 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from engines.core import loads
 from engines.core import options as opt
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
+from engines.core.units import rad_s_to_rpm
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.gas.pressure import gas_force_n
@@ -97,7 +99,7 @@ class RigidSolution:
 
 
 def _rpm(omega: float) -> float:
-    return omega * 30.0 / math.pi
+    return rad_s_to_rpm(omega)
 
 
 def fine_points(spec: Cranktrain, step_deg: float) -> tuple[int, int]:
@@ -269,14 +271,9 @@ def solve_rigid(spec: Cranktrain, options: AnalyticOptions | None = None) -> Rig
 def solve_on_grid(spec: Cranktrain, grid: ShaftGrid) -> RigidSolution | ModelResult:
     """:func:`solve_rigid` on a given fine grid of ``spec`` (e.g. one whose inertia was changed)."""
     load = spec.load
-    if load.kind == "damping" and load.coefficient_nms_per_rad > 0.0:
-        return _solve_damping(spec, grid, load.coefficient_nms_per_rad)
-    if load.kind == "mean_gas":
-        moment = grid.mean_gas_moment_nm
-    elif load.kind == "constant":
-        moment = load.moment_nm
-    else:  # none, or damping with a zero coefficient
-        moment = 0.0
+    if loads.damping_nms_per_rad(load) > 0.0:
+        return _solve_damping(spec, grid, loads.damping_nms_per_rad(load))
+    moment = float(loads.constant_moment_nm(load, grid.mean_gas_moment_nm))
     if not is_balanced(grid, moment):
         return _drift_failure(spec, grid, moment, "none" if load.kind != "constant" else "constant")
     return _solve_balanced(spec, grid, moment)

@@ -13,7 +13,8 @@ import numpy as np
 
 from engines.core import options as opt
 from engines.core.results import ModelResult, failed
-from engines.cranktrain_mbs.model import MbsOptions, run_mbs
+from engines.cranktrain_mbs.options import MbsOptions
+from engines.cranktrain_mbs.steady import run_mbs
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic
@@ -29,6 +30,8 @@ COMPARED = (  # (quantity, reference model) pairs of the Table-14 metric
 )
 CURVES = ("omega_rad_s", "free_force_vertical_n", "free_force_horizontal_n", "torque_nm", "section_moment_nm")
 NEGLIGIBLE_AMPLITUDE = 1e-9  # An MBS amplitude below this (in its unit) makes a relative metric meaningless.
+
+SIGNIFICANT = 0.02  # A relative difference below this is "not significant" ("-" in Table 14).
 
 
 @dataclass(frozen=True)

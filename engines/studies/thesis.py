@@ -40,10 +40,11 @@ from pathlib import Path
 
 import numpy as np
 
+from engines.core.units import revolution_s
 from engines.description.cranktrain import Cranktrain, Cylinder, Flywheel, Load, from_dict, to_dict
 from engines.presets import THESIS_CRANKSHAFT, firing_order_cylinders, preset
+from engines.studies.compare import SIGNIFICANT
 
-SIGNIFICANT = 0.02  # A relative difference below this is "not significant" ("-" in Table 14).
 CAUSE_SHARE = 0.25  # A variant explains a cause when it removes (T, S) or keeps (C) this share of the difference.
 STIFF_FACTOR = 100.0  # Thesis 5.4.9: crankshaft stiffness x 100 for the "rigid" MBS.
 GAS_NOTE = ("our gas curve is the shipped default, not the thesis' measured IAV data: differences that involve"
@@ -253,7 +254,7 @@ def free_vibration_period(steps_per_rev: int, rho_inf: float = 0.9, speed_rpm: f
     s.add_joint(RevoluteJoint("bearing1", body_i="crank1", body_j=GROUND))
     s.add_joint(RevoluteJoint("bearing2", body_i="crank2", body_j=GROUND))
     s.add_force(RotationalSpringDamper("section1", body_i="crank1", body_j="crank2", stiffness=stiffness))
-    step = 60.0 / speed_rpm / steps_per_rev
+    step = revolution_s(speed_rpm) / steps_per_rev
     sim = simulate(s, periods * exact, step, rho_inf=rho_inf, path="numpy")
     if not sim.success:
         return {"steps_per_rev": steps_per_rev, "status": "failed", "message": sim.message}

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from engines.core import loads
 from engines.description.constants import INERTIA_MODELS
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.kinematics import slider_crank
@@ -222,8 +223,7 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
     j_crank = crank_inertia_kgm2(spec, inertia_model)
     crank_j = np.full(n_cyl, j_crank)
     absolute = np.array(shaft.absolute_damping_nms_per_rad, dtype=float)
-    if spec.load.kind == "damping":
-        absolute[0] += spec.load.coefficient_nms_per_rad
+    absolute[0] += loads.damping_nms_per_rad(spec.load)
     stiff = np.array(shaft.stiffness_nm_per_rad, dtype=float)
     rel = np.array(shaft.relative_damping_nms_per_rad, dtype=float)
     crank_names = tuple(f"crank {k + 1}" for k in range(n_cyl))
@@ -343,15 +343,8 @@ def load_moment_nm(spec: Cranktrain, mean_crank_moments_nm: np.ndarray, speed_rp
     ``damping``: ``b w`` at the speed (its fluctuating part is the absolute damper of
     :func:`equivalent_model`); ``none``: 0.
     """
-    load = spec.load
     total = np.asarray(mean_crank_moments_nm, dtype=float).sum(axis=-1)
-    if load.kind == "mean_gas":
-        return total
-    if load.kind == "constant":
-        return np.full(total.shape, load.moment_nm)
-    if load.kind == "damping":
-        return load.coefficient_nms_per_rad * np.asarray(speed_rpm, dtype=float) * np.pi / 30.0 + 0.0 * total
-    return np.zeros(total.shape)
+    return np.broadcast_to(loads.mean_moment_nm(spec.load, total, speed_rpm), total.shape).astype(float)
 
 
 @dataclass(frozen=True)

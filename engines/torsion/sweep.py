@@ -38,6 +38,7 @@ import numpy as np
 
 from engines.core import options as opt
 from engines.core.results import ModelResult
+from engines.core.units import hz_of_rpm, rpm_to_rad_s
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
@@ -116,7 +117,7 @@ def excitation_spectra(spec: Cranktrain, speeds_rpm, harmonics: int, step_deg: f
         signals[j + 1] = gas_force_n(spec, grid, k) * kin.du
     basis = cycle_spectrum(signals, harmonics)
     weights = np.zeros((speeds.size, knots.size + 1))
-    weights[:, 0] = (speeds * np.pi / 30.0) ** 2
+    weights[:, 0] = rpm_to_rad_s(speeds) ** 2
     if knots.size == 1:
         weights[:, 1] = 1.0
     elif knots.size > 1:
@@ -178,7 +179,7 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
         return ModelResult(model="frequency-sweep", spec=spec, status="cancelled", message="cancelled by the caller")
     unit = order_of_harmonic(spec)
     load = load_moment_nm(spec, eps[:, :, 0].real, speeds)
-    resp = forced_response(model, speeds * (np.pi / 30.0) * unit, eps, load,
+    resp = forced_response(model, rpm_to_rad_s(speeds) * unit, eps, load,
                            static_moments=options.static_moments == "include")
     samples = synthesis_samples(h)
     amplitude = half_peak_to_peak(synthesise(resp.section_moment, samples))
@@ -198,7 +199,7 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
     for n, order in zip(harmonic_list, orders, strict=True):
         series[f"section_moment_amplitude_order_{order:g}_nm"] = [order_amp[s, :, n - 1] for s in sec]
     series["campbell_natural_frequency_hz"] = [np.full(speeds.shape, f) for f in md.natural_frequencies_hz]
-    series["campbell_order_frequency_hz"] = [order * speeds / 60.0 for order in orders]
+    series["campbell_order_frequency_hz"] = [order * hz_of_rpm(speeds) for order in orders]
     if model.flywheel_dof is not None:
         series["flywheel_section_moment_amplitude_nm"] = amplitude[0]
 

@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from engines.cranktrain_mbs.model import MbsOptions, RunupOptions, run_mbs, run_mbs_runup
+from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
+from engines.cranktrain_mbs.runup import run_mbs_runup
+from engines.cranktrain_mbs.steady import run_mbs
 from engines.description.cranktrain import Flywheel
 from engines.description.errors import SpecError
 from engines.gas.pressure import mean_gas_moment_nm
@@ -134,7 +136,7 @@ def test_short_run_up_follows_the_ramp_and_can_be_cancelled():
 
 
 def test_gas_force_and_drive_are_built_in_laws_so_the_run_is_compiled():
-    from engines.cranktrain_mbs.model import build_model, gas_force_law, pin_offsets_rad
+    from engines.cranktrain_mbs.assembly import build_model, gas_force_law, pin_offsets_rad
     from engines.gas.pressure import gas_force_n
 
     spec = preset("thesis-4cyl-gas")
@@ -155,7 +157,7 @@ def test_cranktrain_jacobian_against_finite_differences():
     """df/dq of the assembled cranktrain (gas Fourier laws read the crank angles, sections couple them)
     against central differences: FD step 1e-7 rad, gas force ~1e4 N with derivatives ~1e5 N/rad,
     truncation ~1e-14 * 1e7 relative: agreement to 1e-6 of the largest entry."""
-    from engines.cranktrain_mbs.model import build_model
+    from engines.cranktrain_mbs.assembly import build_model
 
     spec = preset("thesis-2cyl-gas")
     asm = build_model(spec, 400.0, MbsOptions()).system.assemble()

@@ -196,7 +196,8 @@ def test_agreement_with_mbs_thesis_5_4_2():
     """Issue 6 / thesis 5.4.2: section moment of thesis-2cyl-gas, J_F = 1, order 0 included and Frahme on,
     within 3 % rms of the MBS amplitude. The remaining difference is the frequency model's linearisation
     (Frahme's constant inertia, constant-speed excitation) — cause E of Table 14."""
-    from engines.cranktrain_mbs.model import MbsOptions, run_mbs
+    from engines.cranktrain_mbs.options import MbsOptions
+    from engines.cranktrain_mbs.steady import run_mbs
 
     spec = thesis_2cyl_gas()
     mbs = run_mbs(spec, MbsOptions(steps_per_rev=400, settle_cycles=2))

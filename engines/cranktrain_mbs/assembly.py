@@ -1,0 +1,275 @@
+"""The cranktrain as a multibody model (thesis 4.1, 4.2, Figure 11), started in steady state.
+
+Built from the description with the elements of :mod:`engines.mbs`:
+
+- ``block``: the engine block, fixed to ground by the joint ``mount``; the force the block exerts
+  on ground is the free force, its moment the torque the engine hands to its mounting;
+- per cylinder k: ``crank{k}`` on the revolute joint ``bearing{k}`` to the block, the connecting
+  rod (the distance constraint ``rod{k}`` when the rod is massless, as in the thesis, else the
+  body ``rod{k}`` with revolute joints ``big_end{k}`` and ``small_end{k}``), ``piston{k}`` on the
+  prismatic joint ``liner{k}`` along the cylinder axis (bank angle and pin offset respected), and
+  the gas force ``gas{k}`` between piston and block (the built-in ``Fourier`` law of the angle of
+  ``crank{k}``: the GasCurve's series times the piston area, so the run stays on the compiled path
+  and the Newton matrix has the force's derivative by the crank angle);
+- crankshaft sections: rotational spring-dampers ``section{k}`` between neighbouring cranks,
+  absolute dampers ``damper{k}`` between crank and block; the flywheel inertia on crank 1 (or the
+  body ``flywheel`` behind the section ``flywheel_shaft``); the load moment on crank 1 against
+  ground, or (option ``constant_speed``) constant-angular-velocity drivers on every crank instead.
+
+The run-up's dynamometer drive is the built-in ``Ramp`` law of a ``Moment``. The reported cycles get the
+consistent index-1 velocities and multipliers (``engines.mbs.recover``), so the free forces and the torque
+carry no index-3 multiplier error.
+
+Frames: the multibody package counts angles counter-clockwise, the description measures bank and
+crank angles in the direction of rotation from the vertical. The model is built in the mirror
+image of the engine frame (X_mbs = -x_engine, Y_mbs = y), so the crank turns counter-clockwise
+and a crank body's angle is the angle of its pin from the vertical, ``psi = shaft angle - tdc_deg +
+bank_deg``. Results are mirrored back.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from engines.core import loads
+from engines.cranktrain_mbs.options import MbsOptions
+from engines.description.cranktrain import Cranktrain
+from engines.gas.pressure import gas_curve, mean_gas_moment_nm
+from engines.kinetostatic.kinematics import slider_crank
+from engines.mbs import (
+    GROUND,
+    AngularVelocityDriver,
+    DistanceConstraint,
+    FixedJoint,
+    Fourier,
+    Moment,
+    MultibodySystem,
+    PointForce,
+    PrismaticJoint,
+    RevoluteJoint,
+    RigidBody,
+    RotationalSpringDamper,
+)
+
+BLOCK_MASS_KG = 100.0  # Mass of the engine block body; it is fixed, so the value only scales nothing.
+BLOCK_INERTIA_KGM2 = 10.0  # Inertia of the block body (fixed, without effect on results).
+TINY_INERTIA_KGM2 = 1e-9  # Inertia given to a piston so that its angle equation stays regular.
+SPLINE_MARGIN_ROWS = 8  # Rows kept before the reported cycles for the resampling spline.
+
+
+@dataclass(frozen=True)
+class CranktrainModel:
+    """The multibody system of a cranktrain and what is needed to read its results."""
+
+    system: MultibodySystem
+    spec: Cranktrain
+    pin_offsets_rad: np.ndarray  # psi_k - shaft angle, per crank
+    flywheel_body: str | None
+    section_stiffness: tuple[float, ...]
+    section_damping: tuple[float, ...]
+
+
+def pin_offsets_rad(spec: Cranktrain) -> np.ndarray:
+    """Angle of each crank pin from the vertical at shaft angle 0: ``bank_deg - tdc_deg``."""
+    return np.deg2rad([c.bank_deg - c.tdc_deg for c in spec.cylinders])
+
+
+def load_moment_nm(spec: Cranktrain) -> float:
+    """Constant (speed-independent) load moment on crank 1 (:func:`engines.core.loads.constant_moment_nm`)."""
+    return float(loads.constant_moment_nm(spec.load, float(mean_gas_moment_nm(spec).sum())))
+
+
+def _rot(angle: float, x: float, y: float) -> tuple[float, float]:
+    c, s = math.cos(angle), math.sin(angle)
+    return c * x - s * y, s * x + c * y
+
+
+def gas_force_law(spec: Cranktrain, k: int, offset_rad: float) -> Fourier | None:
+    """The gas force of cylinder k (0-based) as a Fourier law of the angle of its crank body.
+
+    ``F_G = (p(a) - p_crankcase) A`` with the cylinder's cycle angle ``a = shaft angle + 360 - firing_deg``
+    and the shaft angle ``theta_crank - offset_rad``: the GasCurve's series scaled by the piston area,
+    ``scale = 360 / cycle_deg`` (0.5 for four-stroke), ``phase = offset_rad - radians(360 - firing_deg)``.
+    None for ``gas.kind == 'none'``."""
+    if spec.gas.kind == "none":
+        return None
+    curve = gas_curve(spec.gas, spec.cycle, spec.speed_rpm)
+    area = spec.geometry.piston_area_m2
+    shift_rad = math.radians(360.0 - spec.cylinders[k].firing_deg)
+    return Fourier(body=f"crank{k + 1}", mean=(curve.mean_pa - spec.gas.crankcase_pressure_pa) * area,
+                   cos=tuple(curve.cos_pa * area), sin=tuple(curve.sin_pa * area), scale=360.0 / spec.cycle_deg,
+                   phase=offset_rad - shift_rad)
+
+
+def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = None,
+                load: Moment | None = None) -> CranktrainModel:
+    """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``.
+
+    ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the
+    description's load on crank 1 when given (the run-up's drive)."""
+    options = options or MbsOptions()
+    g, m = spec.geometry, spec.masses
+    r, l, e = g.crank_radius_m, g.rod_length_m, g.pin_offset_m
+    offsets = pin_offsets_rad(spec)
+    s = MultibodySystem()
+    s.add_body(RigidBody("block", mass=BLOCK_MASS_KG, inertia=BLOCK_INERTIA_KGM2))
+    s.add_joint(FixedJoint("mount", body_i="block", body_j=GROUND))
+    lumped_flywheel = spec.flywheel.stiffness_nm_per_rad is None
+    n = spec.n_cylinders
+    for k, cyl in enumerate(spec.cylinders, start=1):
+        psi = float(offsets[k - 1])
+        bank = math.radians(cyl.bank_deg)
+        theta = psi - bank  # crank angle from the cylinder axis
+        inertia = m.crank_inertia_kgm2 + (spec.flywheel.inertia_kgm2 if k == 1 and lumped_flywheel else 0.0)
+        pin = _rot(psi, 0.0, r)
+        pin_velocity = (-omega0 * pin[1], omega0 * pin[0])
+        # Crank body: its centre of mass (the unbalanced rotating mass) sits at the pin.
+        s.add_body(RigidBody(f"crank{k}", mass=m.crank_rotating_kg, inertia=inertia, x=pin[0], y=pin[1],
+                             theta=psi, vx=pin_velocity[0], vy=pin_velocity[1], omega=omega0))
+        s.add_joint(RevoluteJoint(f"bearing{k}", body_i="block", body_j=f"crank{k}", point_j=(0.0, -r)))
+
+        axis = (-math.sin(bank), math.cos(bank))  # cylinder axis, away from the crank (mirrored frame)
+        lateral = (-math.cos(bank), -math.sin(bank))  # direction the pin moves just after TDC
+        kin = slider_crank(np.array([theta]), r, l, e)
+        height = float(math.sqrt((l + r) ** 2 - e * e) - kin.u[0])  # pin position along the axis
+        piston = (e * lateral[0] + height * axis[0], e * lateral[1] + height * axis[1])
+        speed_along = -float(kin.du[0]) * omega0
+        piston_velocity = (speed_along * axis[0], speed_along * axis[1])
+        s.add_body(RigidBody(f"piston{k}", mass=m.piston_kg, inertia=TINY_INERTIA_KGM2, x=piston[0], y=piston[1],
+                             theta=bank, vx=piston_velocity[0], vy=piston_velocity[1]))
+        s.add_joint(PrismaticJoint(f"liner{k}", body_i="block", body_j=f"piston{k}", axis=axis,
+                                   point_i=(e * lateral[0], e * lateral[1])))
+        if m.rod_kg == 0.0:
+            s.add_joint(DistanceConstraint(f"rod{k}", body_i=f"crank{k}", body_j=f"piston{k}", length=l))
+        else:
+            c = m.rod_cg_from_big_end_m
+            dx, dy = piston[0] - pin[0], piston[1] - pin[1]
+            rod_angle = math.atan2(dy, dx)
+            dvx, dvy = piston_velocity[0] - pin_velocity[0], piston_velocity[1] - pin_velocity[1]
+            s.add_body(RigidBody(
+                f"rod{k}", mass=m.rod_kg, inertia=max(m.rod_inertia_kgm2, TINY_INERTIA_KGM2),
+                x=pin[0] + c * dx / l, y=pin[1] + c * dy / l, theta=rod_angle,
+                vx=pin_velocity[0] + c * dvx / l, vy=pin_velocity[1] + c * dvy / l,
+                omega=(dx * dvy - dy * dvx) / (l * l)))
+            s.add_joint(RevoluteJoint(f"big_end{k}", body_i=f"crank{k}", body_j=f"rod{k}", point_j=(-c, 0.0)))
+            s.add_joint(RevoluteJoint(f"small_end{k}", body_i=f"piston{k}", body_j=f"rod{k}", point_j=(l - c, 0.0)))
+
+    for k in range(1, n + 1):
+        law = gas_force_law(spec, k - 1, float(offsets[k - 1]))
+        if law is not None:
+            bank = math.radians(spec.cylinders[k - 1].bank_deg)
+            s.add_force(PointForce(f"gas{k}", body_i="block", body_j=f"piston{k}",
+                                   direction=(math.sin(bank), -math.cos(bank)), law=law))
+
+    shaft = spec.crankshaft
+    stiffness = tuple(c * options.stiffness_factor for c in shaft.stiffness_nm_per_rad)
+    for k in range(1, n):
+        s.add_force(RotationalSpringDamper(f"section{k}", body_i=f"crank{k}", body_j=f"crank{k + 1}",
+                                           stiffness=stiffness[k - 1],
+                                           damping=shaft.relative_damping_nms_per_rad[k - 1]))
+    for k, damping in enumerate(shaft.absolute_damping_nms_per_rad, start=1):
+        if damping > 0.0:
+            s.add_force(RotationalSpringDamper(f"damper{k}", body_i="block", body_j=f"crank{k}", damping=damping))
+
+    flywheel_body = None
+    if not lumped_flywheel:
+        flywheel_body = "flywheel"
+        s.add_body(RigidBody("flywheel", mass=0.0, inertia=max(spec.flywheel.inertia_kgm2, TINY_INERTIA_KGM2),
+                             theta=float(offsets[0]), omega=omega0))
+        s.add_joint(RevoluteJoint("flywheel_bearing", body_i="block", body_j="flywheel"))
+        s.add_force(RotationalSpringDamper("flywheel_shaft", body_i="flywheel", body_j="crank1",
+                                           stiffness=spec.flywheel.stiffness_nm_per_rad * options.stiffness_factor))
+
+    if load is not None:
+        s.add_force(load)
+    elif options.constant_speed:
+        for k in range(1, n + 1):
+            s.add_joint(AngularVelocityDriver(f"driver{k}", body_i=f"crank{k}", body_j=GROUND, omega=omega0))
+    elif spec.load.kind == "damping":
+        s.add_force(Moment("load", body="crank1", damping=spec.load.coefficient_nms_per_rad))
+    elif spec.load.kind in ("mean_gas", "constant"):
+        s.add_force(Moment("load", body="crank1", value=-load_moment_nm(spec)))
+    return CranktrainModel(s, spec, offsets, flywheel_body, stiffness, shaft.relative_damping_nms_per_rad)
+
+
+@dataclass(frozen=True)
+class Histories:
+    """Time histories read off a simulation, one row per stored step."""
+
+    shaft_rad: np.ndarray  # (N,) shaft angle seen at crank 1
+    signals: dict[str, np.ndarray]  # name -> (N,) or (k, N)
+
+
+def shaft_histories(model: CranktrainModel, sim) -> Histories:
+    """Crank speeds, section twists and moments against the shaft angle."""
+    n = model.spec.n_cylinders
+    crank_theta = np.array([sim.coordinate(f"crank{k}") for k in range(1, n + 1)])
+    crank_omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
+    crank_alpha = np.array([sim.a[:, sim.assembly.coordinate_index[(f"crank{k}", "theta")]] for k in range(1, n + 1)])
+    offsets = model.pin_offsets_rad[:, None]
+    twist = np.diff(crank_theta - offsets, axis=0)
+    section = (np.asarray(model.section_stiffness)[:, None] * twist
+               + np.asarray(model.section_damping)[:, None] * np.diff(crank_omega, axis=0))
+    signals = {
+        "omega_rad_s": crank_omega[0],
+        "alpha_rad_s2": crank_alpha[0],
+        "crank_speed_rad_s": crank_omega,
+        "crank_acceleration_rad_s2": crank_alpha,
+        "section_moment_nm": section,
+        "twist_rad": twist,
+        "time_s": sim.t,
+    }
+    return Histories(crank_theta[0] - offsets[0, 0], signals)
+
+
+def histories(model: CranktrainModel, sim) -> Histories:
+    """Everything the steady-state result reports, against the shaft angle."""
+    spec, system = model.spec, model.system
+    shaft = shaft_histories(model, sim)
+    mount = sim.reaction("mount")
+    g = spec.geometry
+    top = math.sqrt((g.crank_radius_m + g.rod_length_m) ** 2 - g.pin_offset_m**2)
+    travel, block_vertical, block_horizontal, bearing_vertical, bearing_horizontal = [], [], [], [], []
+    for k, cyl in enumerate(spec.cylinders, start=1):
+        bank = math.radians(cyl.bank_deg)
+        axis = (-math.sin(bank), math.cos(bank))
+        travel.append(top - (sim.coordinate(f"piston{k}", "x") * axis[0] + sim.coordinate(f"piston{k}", "y") * axis[1]))
+        bearing, liner = sim.reaction(f"bearing{k}"), sim.reaction(f"liner{k}")
+        bearing_vertical.append(bearing.fy)
+        bearing_horizontal.append(-bearing.fx)
+        fx, fy = bearing.fx + liner.fx, bearing.fy + liner.fy
+        if f"gas{k}" in system.forces:
+            force = system.forces[f"gas{k}"]
+            gas = force.value + force.law.value(sim.coordinate(force.law.body))
+            fx, fy = fx - gas * math.sin(bank), fy + gas * math.cos(bank)
+        block_vertical.append(fy)
+        block_horizontal.append(-fx)
+    signals = {
+        **shaft.signals,
+        "free_force_vertical_n": -mount.fy,
+        "free_force_horizontal_n": mount.fx,
+        "torque_nm": mount.moment,
+        "piston_travel_m": np.array(travel),
+        "cylinder_free_force_vertical_n": np.array(block_vertical),
+        "cylinder_free_force_horizontal_n": np.array(block_horizontal),
+        "bearing_force_vertical_n": np.array(bearing_vertical),
+        "bearing_force_horizontal_n": np.array(bearing_horizontal),
+    }
+    return Histories(shaft.shaft_rad, signals)
+
+
+def resample(h: Histories, grid_rad: np.ndarray) -> dict[str, np.ndarray]:
+    """Every signal at the shaft angles ``grid_rad`` (cubic spline against the shaft angle, which
+    grows monotonically)."""
+    names = list(h.signals)
+    rows = [np.atleast_2d(h.signals[name]) for name in names]
+    stacked = np.vstack(rows)
+    values = CubicSpline(h.shaft_rad, stacked, axis=1)(grid_rad)
+    out, start = {}, 0
+    for name, row in zip(names, rows, strict=True):
+        block = values[start:start + row.shape[0]]
+        out[name] = block[0] if np.ndim(h.signals[name]) == 1 else block
+        start += row.shape[0]
+    return out

@@ -1,0 +1,88 @@
+"""Options of the cranktrain multibody models: the steady state (``mbs``) and the run-up (``mbs-runup``)."""
+
+from dataclasses import dataclass
+
+from engines.core import options as opt
+from engines.description import fields as fd
+from engines.description.errors import SpecError
+from engines.mbs.constants import PATHS
+
+
+def _path():
+    return fd.choice("auto", choices=PATHS, label="Integrator path",
+                     help="auto: the compiled loop when numba is available and the model allows it")
+
+
+@dataclass(frozen=True)
+class MbsOptions:
+    """Options of the steady-state multibody run.
+
+    steps_per_rev : time steps per crank revolution (thesis: 400)
+    settle_cycles : working cycles run and dropped before the reported ones
+    cycles : working cycles reported
+    rho_inf : spectral radius at infinity of generalized-alpha (1 = no numerical damping)
+    constant_speed : replace the load by constant-angular-velocity drivers on every crank, the
+        kinetostatic assumption (thesis 5.3.3: the MBS then reproduces the kinetostatic model)
+    stiffness_factor : multiplies every crankshaft stiffness (thesis 5.4.9: 100 for a stiff shaft)
+    path : "auto", "numpy" or "compiled" implementation of the integrator
+    """
+
+    steps_per_rev: int = opt.steps_per_rev()
+    settle_cycles: int = opt.settle_cycles()
+    cycles: int = fd.integer(1, lo=1, hi=1000, label="Kept cycles", help="working cycles reported")
+    rho_inf: float = opt.rho_inf()
+    constant_speed: bool = fd.boolean(False, label="Constant speed",
+                                      help="drive every crank at constant speed (the kinetostatic assumption)")
+    stiffness_factor: float = opt.stiffness_factor()
+    path: str = _path()
+
+    def __post_init__(self):
+        fd.validate(self)
+
+    @property
+    def total_cycles(self) -> int:
+        return self.settle_cycles + self.cycles
+
+
+RUNUP_MODES = ("drive", "reduced_load")  # How the run-up accelerates the engine.
+
+
+@dataclass(frozen=True)
+class RunupOptions:
+    """Options of the multibody run-up (thesis 5.4, 5.5: transient torsional response over speed).
+
+    speed_from_rpm, speed_to_rpm : speed range
+    mode : "drive" — crank 1 is held on a linear speed ramp by a dynamometer: the mean-gas load,
+        the moment that accelerates the rigid shaft along the ramp, and a damper
+        (``drive_damping_nms_per_rad``) between the ramp and crank 1; "reduced_load" — the
+        thesis' way: a constant load of ``load_fraction`` times the mean gas moment lets the engine
+        accelerate by itself (the run ends at speed_to_rpm or after ``max_time_s``)
+    rate_rpm_per_s : ramp rate of the drive
+    steps_per_rev_at_start : time step, constant over the run, as a fraction of the first revolution
+        (thesis: 800); the steps per revolution fall as the speed grows
+    drive_damping_nms_per_rad : damper between the speed ramp and crank 1 (default: 20 x shaft inertia
+        per second, which follows the ramp within a fraction of a percent)
+    The gas pressure is the description's curve at its nominal speed throughout, as in the thesis.
+    """
+
+    speed_from_rpm: float = fd.number(1000.0, lo=10.0, hi=30000.0, unit="rpm", display="rpm", label="Run-up from")
+    speed_to_rpm: float = fd.number(7000.0, lo=10.0, hi=30000.0, unit="rpm", display="rpm", label="Run-up to")
+    mode: str = fd.choice("drive", choices=RUNUP_MODES, label="Run-up mode",
+                          help="drive: a dynamometer holds a speed ramp; reduced_load: the thesis' way")
+    rate_rpm_per_s: float = fd.number(2000.0, lo=1.0, hi=1e6, unit="rpm/s", display="rpm_s", label="Run-up rate")
+    load_fraction: float = fd.number(0.6, lo=0.0, hi=1.0, hi_open=True, label="Load fraction",
+                                     help="reduced_load: constant load as a fraction of the mean gas moment")
+    max_time_s: float = fd.number(30.0, lo=0.01, hi=3600.0, unit="s", label="Longest run-up",
+                                  help="reduced_load: the run ends after this time at the latest")
+    steps_per_rev_at_start: int = opt.steps_per_rev(800, "Steps per revolution at start")
+    rho_inf: float = opt.rho_inf()
+    stiffness_factor: float = opt.stiffness_factor()
+    drive_damping_nms_per_rad: float | None = fd.number(
+        None, lo=0.0, hi=1e9, lo_open=True, unit="Nm s/rad", display="nms_rad", nullable=True,
+        label="Drive damping", help="between the speed ramp and crank 1 (blank: 20 x shaft inertia per second)")
+    path: str = _path()
+
+    def __post_init__(self):
+        fd.validate(self)
+        if self.speed_to_rpm <= self.speed_from_rpm:
+            raise SpecError("speed_to_rpm", f"must exceed speed_from_rpm = {self.speed_from_rpm:g} rpm")
