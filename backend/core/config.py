@@ -12,6 +12,9 @@ variable                   default                         meaning
 ``CRANKSIM_RETENTION_DAYS``  30                            finished jobs older than this are pruned (0: keep)
 ``CRANKSIM_RETENTION_COUNT`` 10000                         at most this many finished jobs kept (0: no limit)
 ``CRANKSIM_MAX_BODY_BYTES``  2000000                       larger request bodies get 413
+``CRANKSIM_MAX_QUEUED``    1000                            queued jobs at most; a submit beyond gets 429
+``CRANKSIM_MAX_DATA_MB``   10000                           data quota: oldest finished results dropped first (0: none)
+``CRANKSIM_MAX_JOB_MEMORY_MB`` 4096                        OS memory limit of each worker process (0: none)
 ``CRANKSIM_CANCEL_GRACE_S``  1.0                           time a cancelled job may take to stop by itself
 ``CRANKSIM_FRONTEND_DIR``  the installed ``frontend``      static files served at ``/`` (must hold index.html)
 ``CRANKSIM_TEST_MODELS``   false                           TEST ONLY: registers the ``test-sleep`` model
@@ -43,6 +46,9 @@ class Settings(BaseSettings):
     RETENTION_DAYS: float = Field(default=30.0, ge=0)
     RETENTION_COUNT: int = Field(default=10_000, ge=0)
     MAX_BODY_BYTES: int = Field(default=2_000_000, ge=1024)
+    MAX_QUEUED: int = Field(default=1000, ge=1)
+    MAX_DATA_MB: float = Field(default=10_000.0, ge=0)
+    MAX_JOB_MEMORY_MB: float = Field(default=4096.0, ge=0)
     CANCEL_GRACE_S: float = Field(default=1.0, ge=0)
     FRONTEND_DIR: Path | None = None  # None: the design page installed with the package (frontend.directory())
     TEST_MODELS: bool = False

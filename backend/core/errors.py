@@ -24,6 +24,7 @@ CODES = {  # Error code of each HTTP status we answer with.
     409: "not_ready",
     413: "payload_too_large",
     422: "invalid_input",
+    429: "too_many_requests",
     500: "internal_error",
     503: "unavailable",
 }

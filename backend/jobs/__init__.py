@@ -7,6 +7,8 @@ module         job
 ``runner``     dispatcher thread: starts one worker process per running job (at most WORKERS),
                relays progress, enforces cancellation and the timeout
 ``worker``     what runs inside a worker process (imported by the forkserver once)
+``lifeline``   workers end with the server (parent-death signals, watchdog, leftovers killed at start)
+``preload``    imported first by the forkserver only: it dies with the server
 ``submit``     from a request to a stored job (checks, limits, hash, reuse) and the public job form
 ``limits``     estimated integrator steps of a job, checked against MAX_STEPS before it is queued
 ``hashing``    canonical JSON and the content hash used to reuse stored results

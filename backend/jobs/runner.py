@@ -9,7 +9,11 @@
   job's shared cancel flag (its progress callback then returns False) and terminates the process
   if it has not exited after ``CANCEL_GRACE_S``. A job past ``JOB_TIMEOUT_S`` is terminated and
   failed. A process that dies without reporting fails its job with the exit code.
-- Stopping the server terminates running processes and puts their jobs back in the queue.
+- Stopping the server terminates running processes and puts their jobs back in the queue. However the
+  server ends, its forkserver and workers end with it (:mod:`backend.jobs.lifeline`); at start-up the
+  workers of a crashed server that are somehow still alive are killed before their jobs are queued again.
+- Each worker runs under ``CRANKSIM_MAX_JOB_MEMORY_MB``; after each stored result the data directory is
+  held under ``CRANKSIM_MAX_DATA_MB`` (the oldest finished results are dropped first).
 """
 
 import json
@@ -21,12 +25,13 @@ import time
 from dataclasses import dataclass, field
 from multiprocessing import connection, forkserver
 
+from backend.jobs import lifeline
 from backend.jobs.store import JobRecord, JobStore
 
 log = logging.getLogger("cranksim.jobs")
 
 START_METHOD = "forkserver"  # Safe with threads, and fast once the server process has imported the engines.
-PRELOAD = ["backend.jobs.worker"]  # Imported once by the forkserver (numpy, engines, models).
+PRELOAD = ["backend.jobs.preload", "backend.jobs.worker"]  # Imported once by the forkserver: its guard, the engines.
 POLL_S = 0.2  # Longest sleep of the dispatcher between checks of timeouts and cancellations.
 PROGRESS_WRITE_S = 0.25  # Shortest time between two progress writes of one job.
 KILL_AFTER_S = 2.0  # Time after SIGTERM before SIGKILL.
@@ -101,12 +106,14 @@ class JobRunner:
     # -- life cycle ----------------------------------------------------------------------------
 
     def start(self) -> None:
+        lifeline.mark_server()
+        leftovers = lifeline.kill_leftovers(self.store.running_pids())
+        if leftovers:
+            log.warning("killed workers left running by the last server: %s", leftovers)
         recovered = self.store.recover()
         if any(recovered.values()):
             log.warning("jobs interrupted by the last shutdown: %s", recovered)
         self._prune()
-        # start the forkserver (and its imports) now rather than with the first job
-        threading.Thread(target=forkserver.ensure_running, name="cranksim-forkserver", daemon=True).start()
         self._thread = threading.Thread(target=self._loop, name="cranksim-dispatcher", daemon=True)
         self._thread.start()
 
@@ -132,6 +139,12 @@ class JobRunner:
     # -- the dispatcher thread -------------------------------------------------------------------
 
     def _loop(self) -> None:
+        # the forkserver (and its imports) starts now, not with the first job, and from this thread: it dies
+        # with the thread that started it (parent-death signal), so that thread must live as long as the runner
+        try:
+            forkserver.ensure_running()
+        except Exception:
+            log.exception("cannot start the forkserver")
         while not self._stopping:
             try:
                 self._step()
@@ -192,7 +205,7 @@ class JobRunner:
 
     def _launch(self, job: JobRecord) -> None:
         task = {"model": job.model, "spec": json.loads(job.spec), "options": json.loads(job.options),
-                "test_models": bool(self.settings.TEST_MODELS)}
+                "test_models": bool(self.settings.TEST_MODELS), "max_memory_mb": self.settings.MAX_JOB_MEMORY_MB}
         while True:
             try:
                 spare = self.spares.pop() if self.spares else self._new_spare()
@@ -243,6 +256,8 @@ class JobRunner:
         self.store.finish(job_id, status, message, blob, self._timings(run, timings))
         run.process.join(timeout=5)
         self._forget(job_id, run)
+        if blob is not None:
+            self._enforce_quota()
 
     def _reap(self, job_id: str, run: Running) -> None:
         """The process exited without a result: record why."""
@@ -252,6 +267,9 @@ class JobRunner:
         code = run.process.exitcode
         status, message = run.stop_reason or ("failed", f"the worker process exited with code {code}"
                                                         " before reporting a result")
+        if run.stop_reason is None and code is not None and code < 0 and self.settings.MAX_JOB_MEMORY_MB:
+            message += f" (killed by signal {-code}: perhaps it exceeded the memory limit of" \
+                       f" {self.settings.MAX_JOB_MEMORY_MB:g} MB, CRANKSIM_MAX_JOB_MEMORY_MB)"
         self.store.finish(job_id, status, message, None, self._timings(run))
         self._forget(job_id, run)
 
@@ -311,3 +329,10 @@ class JobRunner:
         deleted = self.store.prune(self.settings.RETENTION_DAYS, self.settings.RETENTION_COUNT)
         if deleted:
             log.info("pruned %d old jobs", deleted)
+        self._enforce_quota()
+
+    def _enforce_quota(self) -> None:
+        dropped = self.store.enforce_quota(int(self.settings.MAX_DATA_MB * 2**20))
+        if dropped:
+            log.warning("data directory over CRANKSIM_MAX_DATA_MB = %g: dropped the %d oldest results",
+                        self.settings.MAX_DATA_MB, dropped)

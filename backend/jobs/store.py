@@ -5,6 +5,10 @@ A job moves ``queued -> running -> succeeded | failed | cancelled``; ``cancelled
 claim of a queued job and its cancellation never race. Restart recovery (:meth:`JobStore.recover`):
 a job found ``running`` at start-up was interrupted; it is queued again once (``attempts`` counts
 the starts), and marked failed "interrupted by restart" if it was interrupted before.
+
+Bounds: :meth:`JobStore.create` refuses a job beyond ``max_queued`` queued ones (:class:`QueueFull`); a
+cancelled job keeps no result; :meth:`JobStore.enforce_quota` drops the results of the oldest finished
+jobs while the live database is over its quota (SQLite reuses the freed pages; the file does not shrink).
 """
 
 import json
@@ -20,6 +24,9 @@ MAX_ATTEMPTS = 2  # Starts of one job: the first, and one more after an interrup
 FINAL = ("succeeded", "failed", "cancelled")  # States a job never leaves.
 INTERRUPTED = "interrupted by restart"  # Message of a job interrupted twice.
 REQUEUED = "re-queued after a restart interrupted it"  # Message of a job interrupted once.
+QUOTA_LOW_WATER = 0.9  # Pruning for the data quota goes down to this fraction of the quota.
+QUOTA_BATCH = 20  # Results dropped per step of quota pruning.
+PRUNED_RESULT = "result pruned: the data directory reached CRANKSIM_MAX_DATA_MB"  # Message of such a job.
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -82,6 +89,14 @@ class JobRecord:
         return self.status in FINAL
 
 
+class QueueFull(Exception):
+    """A new job would exceed the cap on queued jobs."""
+
+    def __init__(self, queued: int):
+        super().__init__(f"{queued} jobs are queued")
+        self.queued = queued
+
+
 class JobStore:
     """Jobs in ``path`` (created with its directory if missing)."""
 
@@ -105,10 +120,14 @@ class JobStore:
 
     # -- creating and reading ------------------------------------------------------------------
 
-    def create(self, model: str, spec: str, options: str, content_hash: str) -> JobRecord:
-        """A new queued job."""
+    def create(self, model: str, spec: str, options: str, content_hash: str, max_queued: int = 0) -> JobRecord:
+        """A new queued job; :class:`QueueFull` when ``max_queued`` (> 0) jobs are queued already."""
         job_id = str(uuid.uuid4())
         with self._lock:
+            if max_queued > 0:
+                queued = self._db.execute("SELECT COUNT(*) FROM jobs WHERE status='queued'").fetchone()[0]
+                if queued >= max_queued:
+                    raise QueueFull(queued)
             self._db.execute(
                 "INSERT INTO jobs (id, model, spec, options, hash, status, created_at) VALUES (?,?,?,?,?,?,?)",
                 (job_id, model, spec, options, content_hash, "queued", time.time()))
@@ -169,6 +188,12 @@ class JobStore:
                 " WHERE seq=(SELECT seq FROM jobs WHERE status='queued' ORDER BY seq LIMIT 1)"
                 f" RETURNING {COLUMNS}", (time.time(),))
 
+    def running_pids(self) -> "list[int]":
+        """Worker pids recorded for jobs that are running (at start-up: those of the last server)."""
+        with self._lock:
+            rows = self._db.execute("SELECT worker_pid FROM jobs WHERE status='running' AND worker_pid IS NOT NULL")
+            return [r[0] for r in rows.fetchall()]
+
     def set_worker(self, job_id: str, pid: int) -> None:
         with self._lock:
             self._db.execute("UPDATE jobs SET worker_pid=? WHERE id=?", (pid, job_id))
@@ -180,7 +205,11 @@ class JobStore:
 
     def finish(self, job_id: str, status: str, message: str, result: bytes | None = None,
                timings: dict | None = None) -> bool:
-        """Record the end of a running job; False if it is no longer running (e.g. cancelled meanwhile)."""
+        """Record the end of a running job; False if it is no longer running (e.g. cancelled meanwhile).
+
+        A cancelled job keeps no result (a partial one is dropped)."""
+        if status == "cancelled":
+            result = None
         with self._lock:
             cur = self._db.execute(
                 "UPDATE jobs SET status=?, message=?, result=?, timings=?, finished_at=?,"
@@ -218,6 +247,39 @@ class JobStore:
                 (time.time(), INTERRUPTED)).rowcount
             self._db.execute("COMMIT")
         return {"requeued": requeued, "failed": failed}
+
+    def used_bytes(self) -> int:
+        """Bytes of the database in use (its pages minus the free ones) plus its write-ahead log."""
+        with self._lock:
+            pages = self._db.execute("PRAGMA page_count").fetchone()[0]
+            free = self._db.execute("PRAGMA freelist_count").fetchone()[0]
+            size = self._db.execute("PRAGMA page_size").fetchone()[0]
+        wal = self.path.with_name(self.path.name + "-wal")
+        return (pages - free) * size + (wal.stat().st_size if wal.exists() else 0)
+
+    def enforce_quota(self, max_bytes: int) -> int:
+        """Drop the results of the oldest finished jobs while :meth:`used_bytes` exceeds ``max_bytes`` (0: no
+        quota), down to QUOTA_LOW_WATER of it; the jobs stay (status, message) and say so. Results dropped."""
+        if max_bytes <= 0 or self.used_bytes() <= max_bytes:
+            return 0
+        dropped = 0
+        while (excess := self.used_bytes() - QUOTA_LOW_WATER * max_bytes) > 0:
+            with self._lock:
+                rows = self._db.execute(f"SELECT seq, LENGTH(result) FROM jobs WHERE {FINISHED} AND result IS NOT NULL"
+                                        " ORDER BY finished_at, seq LIMIT ?", (QUOTA_BATCH,)).fetchall()
+                doomed, freed = [], 0
+                for seq, size in rows:
+                    if freed >= excess:
+                        break
+                    doomed.append(seq)
+                    freed += size
+                self._db.executemany("UPDATE jobs SET result=NULL, message=? WHERE seq=?",
+                                     [(PRUNED_RESULT, seq) for seq in doomed])
+                self._db.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+            if not doomed:
+                break
+            dropped += len(doomed)
+        return dropped
 
     def prune(self, max_age_days: float, max_count: int) -> int:
         """Delete finished jobs older than ``max_age_days`` and beyond the newest ``max_count`` (0: no limit)."""

@@ -7,11 +7,13 @@ from datetime import UTC, datetime
 from backend.core.errors import ApiError, spec_error
 from backend.jobs.hashing import canonical_json, content_hash, normalised_options
 from backend.jobs.limits import check_steps
-from backend.jobs.store import JobRecord, JobStore
+from backend.jobs.store import JobRecord, JobStore, QueueFull
 from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
 from engines.description.cranktrain import from_dict, to_dict
 from engines.description.errors import SpecError
 from engines.models import available_models, model_options
+
+RETRY_AFTER_S = 10  # Retry-After of a submit refused because the queue is full.
 
 
 @dataclass(frozen=True)
@@ -51,10 +53,18 @@ def prepare(body: JobCreate, max_steps: int) -> Prepared:
     return Prepared(body.model, canonical_json(spec_dict), json.dumps(body.options, allow_nan=False), digest)
 
 
-def submit(store: JobStore, prepared: Prepared) -> JobRecord:
-    """A job reusing a stored result with the same content hash, or a new queued job."""
+def submit(store: JobStore, prepared: Prepared, max_queued: int = 0) -> JobRecord:
+    """A job reusing a stored result with the same content hash, or a new queued job; 429 with Retry-After
+    when ``max_queued`` (> 0) jobs are queued already."""
     args = (prepared.model, prepared.spec, prepared.options, prepared.hash)
-    return store.create_reused(*args) or store.create(*args)
+    reused = store.create_reused(*args)
+    if reused is not None:
+        return reused
+    try:
+        return store.create(*args, max_queued=max_queued)
+    except QueueFull as full:
+        raise ApiError(429, f"{full.queued} jobs are queued, the most CRANKSIM_MAX_QUEUED allows; retry later",
+                       headers={"Retry-After": str(RETRY_AFTER_S)}) from None
 
 
 def links(job_id: str) -> JobLinks:

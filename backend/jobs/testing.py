@@ -3,7 +3,8 @@
 Registered into ``engines.models.MODELS`` as ``test-sleep`` only when ``CRANKSIM_TEST_MODELS`` is
 true (in the server and in each worker process). It sleeps in small steps and calls the progress
 callback between them; ``ignore_cancel`` makes it ignore cancellation so that the process
-termination backstop is exercised.
+termination backstop is exercised; ``allocate_mb`` allocates (and touches) that much memory first, for
+the worker memory limit.
 """
 
 import time
@@ -23,6 +24,7 @@ class SleepOptions:
     ignore_cancel: bool = fd.boolean(False)
     steps_per_rev: float = fd.number(0, lo=0, hi=1e12)
     revolutions: float = fd.number(0.0, lo=0, hi=1e12)
+    allocate_mb: float = fd.number(0.0, lo=0, hi=1e6, unit="MB")
 
     def __post_init__(self):
         fd.validate(self)
@@ -30,6 +32,10 @@ class SleepOptions:
 
 def run_sleep(spec, options: SleepOptions | None = None, progress=None) -> ModelResult:
     options = options or SleepOptions()
+    if options.allocate_mb:
+        import numpy as np
+
+        held = np.ones(int(options.allocate_mb * 2**20) // 8)  # noqa: F841 (held for the run)
     start = time.monotonic()
     while (elapsed := time.monotonic() - start) < options.duration_s:
         if progress is not None and not progress(elapsed / options.duration_s, f"slept {elapsed:.2f} s"):

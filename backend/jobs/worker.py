@@ -5,17 +5,21 @@ a worker process costs a fork, not an interpreter start; and the dispatcher fork
 needs it, so a job starts with one message. Messages to the dispatcher over a pipe:
 ``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
 compressed_result_or_None, timings)``. The progress callback returns False (cooperative
-cancellation) once the dispatcher raises the shared cancel flag or the server process is gone.
+cancellation) once the dispatcher raises the shared cancel flag. A worker ends with the server however
+it ends (:mod:`backend.jobs.lifeline`), and runs its job under an OS memory limit (``max_memory_mb``):
+an allocation past it fails the job with a message, not the host.
 """
 
 import json
 import math
 import os
+import resource
 import sys
 import time
 import traceback
 import zlib
 
+from backend.jobs.lifeline import die_with_parent, guard_worker
 from engines.description.cranktrain import from_dict
 from engines.description.errors import SpecError
 from engines.models import available_models, run_model
@@ -47,12 +51,34 @@ def encode_result(result: dict) -> bytes:
     return zlib.compress(text.encode(), ZLIB_LEVEL)
 
 
+def limit_memory(max_mb: float) -> bool:
+    """Cap this process's data segment (heap and private mappings, RLIMIT_DATA) at ``max_mb``; 0: no cap.
+
+    False when the limit cannot be set (the job then runs without it)."""
+    if not max_mb or max_mb <= 0:
+        return False
+    limit = int(max_mb * 2**20)
+    try:
+        _, hard = resource.getrlimit(resource.RLIMIT_DATA)
+        if hard != resource.RLIM_INFINITY:
+            limit = min(limit, hard)
+        resource.setrlimit(resource.RLIMIT_DATA, (limit, hard))
+    except (ValueError, OSError):
+        return False
+    return True
+
+
+def memory_message(max_mb: float) -> str:
+    return f"exceeded the memory limit of {max_mb:g} MB (CRANKSIM_MAX_JOB_MEMORY_MB)"
+
+
 def run_job(conn, cancel_flag) -> None:
     """Wait for one task (``model``, ``spec``, ``options``, ``test_models``) on ``conn``, run it, report, exit.
 
     The process is started before there is a job for it (a spare), so a job starts without a fork.
     End of file or None on ``conn`` means no job: the process just exits.
     """
+    die_with_parent()  # the forkserver's death (it dies with the server) ends this process too
     try:
         task = conn.recv()
     except (EOFError, OSError):
@@ -60,8 +86,10 @@ def run_job(conn, cancel_flag) -> None:
     if task is None:
         return
     t0 = time.perf_counter()
+    watchdog = guard_worker(conn)
+    max_mb = task.get("max_memory_mb") or 0
+    limit_memory(max_mb)
     conn.send(("started", os.getpid()))
-    parent = os.getppid()
     if task.get("test_models"):
         from backend.jobs.testing import register
 
@@ -69,7 +97,7 @@ def run_job(conn, cancel_flag) -> None:
     last = [0.0]
 
     def progress(fraction: float, message: str = "") -> bool:
-        if cancel_flag.value or os.getppid() != parent:
+        if cancel_flag.value:
             return False
         now = time.monotonic()
         if now - last[0] >= PROGRESS_INTERVAL_S:
@@ -90,6 +118,9 @@ def run_job(conn, cancel_flag) -> None:
         blob = encode_result(result)
     except SpecError as err:
         status, message, t1 = "failed", str(err), time.perf_counter()
+    except MemoryError:
+        blob = None
+        status, message, t1 = "failed", memory_message(max_mb), time.perf_counter()
     except Exception as err:  # a model bug must not take the server down: the job fails with the reason
         traceback.print_exc(file=sys.stderr)
         status, message, t1 = "failed", f"internal error in the model: {type(err).__name__}: {err}", time.perf_counter()
@@ -97,4 +128,5 @@ def run_job(conn, cancel_flag) -> None:
     if cancel_flag.value and status == "cancelled":
         message = message or "cancelled by request"
     conn.send(("done", status, str(message)[:MESSAGE_CHARS], blob, {"run_s": t1 - t0, "encode_s": t2 - t1}))
+    watchdog.set()
     conn.close()
