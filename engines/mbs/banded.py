@@ -6,11 +6,12 @@ band block ``B`` (``kl`` sub-, ``ku`` super-diagonals), the last ``k`` the borde
     P S P^T = [[B, C], [D, E]],   B (nb, nb) banded,  C (nb, k),  D (k, nb),  E (k, k) dense.
 
 Factorization: ``B = L U`` with partial pivoting inside the band (LAPACK ``dgbtf2``; ``AB`` is
-``dgbtrf``'s storage, ``A[i, j]`` at ``AB[kl + ku + i - j, j]``, the first ``kl`` rows hold the
-fill-in of the row exchanges), ``C <- B^-1 C``, then the Schur complement ``E <- E - D C`` by
-dense LU with partial pivoting. Solve: ``y = B^-1 b1``, ``x2 = E^-1 (b2 - D y)``,
-``x1 = y - C x2``. The dense layout is ``nb = 0``, ``k = N``, ``pos`` the identity: plain dense LU
-with partial pivoting, the very arithmetic of the former dense path.
+the transpose of ``dgbtrf``'s storage, ``A[i, j]`` at ``AB[j, kl + ku + i - j]``, so that a column
+is contiguous in C order; the first ``kl`` entries of a column hold the fill-in of the row
+exchanges), ``C <- B^-1 C``, then the Schur complement ``E <- E - D C`` by dense LU with
+partial pivoting. Solve: ``y = B^-1 b1``, ``x2 = E^-1 (b2 - D y)``, ``x1 = y - C x2``. The
+dense layout is ``nb = 0``, ``k = N``, ``pos`` the identity: plain dense LU with partial
+pivoting, the very arithmetic of the former dense path.
 
 Cost with a bandwidth ``w = kl + ku`` and border ``k``: factorization ``O(nb kl w + nb k w + k^3)``,
 solve ``O(nb (kl + w) + nb k + k^2)``, against ``O(N^3)`` and ``O(N^2)`` dense.
@@ -95,13 +96,13 @@ def band_factor(AB, nb, kl, ku, piv):
     for j in range(nb):
         km = min(kl, nb - 1 - j)
         p = 0
-        best = abs(AB[kv, j])
+        best = abs(AB[j, kv])
         for i in range(1, km + 1):
-            if abs(AB[kv + i, j]) > best:
-                best = abs(AB[kv + i, j])
+            if abs(AB[j, kv + i]) > best:
+                best = abs(AB[j, kv + i])
                 p = i
         piv[j] = j + p
-        pivot = AB[kv + p, j]
+        pivot = AB[j, kv + p]
         if pivot == 0.0 or not math.isfinite(pivot):
             return False, 0.0, biggest
         biggest = max(biggest, abs(pivot))
@@ -109,16 +110,16 @@ def band_factor(AB, nb, kl, ku, piv):
         ju = max(ju, min(j + ku + p, nb - 1))
         if p != 0:
             for c in range(j, ju + 1):
-                tmp = AB[kv + j - c, c]
-                AB[kv + j - c, c] = AB[kv + j + p - c, c]
-                AB[kv + j + p - c, c] = tmp
+                tmp = AB[c, kv + j - c]
+                AB[c, kv + j - c] = AB[c, kv + j + p - c]
+                AB[c, kv + j + p - c] = tmp
         for i in range(1, km + 1):
-            AB[kv + i, j] /= pivot
+            AB[j, kv + i] /= pivot
         for c in range(j + 1, ju + 1):
-            f = AB[kv + j - c, c]
+            f = AB[c, kv + j - c]
             if f != 0.0:
                 for i in range(1, km + 1):
-                    AB[kv + j + i - c, c] -= AB[kv + i, j] * f
+                    AB[c, kv + j + i - c] -= AB[j, kv + i] * f
     return True, smallest, biggest
 
 
@@ -134,13 +135,13 @@ def band_solve(AB, nb, kl, ku, piv, b):
         bj = b[j]
         if bj != 0.0:
             for i in range(1, min(kl, nb - 1 - j) + 1):
-                b[j + i] -= AB[kv + i, j] * bj
+                b[j + i] -= AB[j, kv + i] * bj
     for j in range(nb - 1, -1, -1):
-        bj = b[j] / AB[kv, j]
+        bj = b[j] / AB[j, kv]
         b[j] = bj
         if bj != 0.0:
             for i in range(max(0, j - kv), j):
-                b[i] -= AB[kv + i - j, j] * bj
+                b[i] -= AB[j, kv + i - j] * bj
 
 
 def clear(AB, C, D, E, lay):
@@ -163,7 +164,7 @@ def add_entry(AB, C, D, E, pos, lay, i, j, value):
     pj = pos[j]
     if pi < nb:
         if pj < nb:
-            AB[lay[LAY_KL] + lay[LAY_KU] + pi - pj, pj] += value
+            AB[pj, lay[LAY_KL] + lay[LAY_KU] + pi - pj] += value
         else:
             C[pi, pj - nb] += value
     elif pj < nb:

@@ -86,10 +86,10 @@ class Layout:
         return np.array([self.nb, self.kl, self.ku, self.k], dtype=np.int64)
 
     def storage(self):
-        """Zeroed arrays ``AB (2 kl + ku + 1, nb), C (nb, k), D (k, nb), E (N, N)``; E is N x N so that
+        """Zeroed arrays ``AB (nb, 2 kl + ku + 1), C (nb, k), D (k, nb), E (N, N)``; E is N x N so that
         the dense fallback fits in it."""
         N = self.size
-        return (np.zeros((2 * self.kl + self.ku + 1, self.nb)), np.zeros((self.nb, self.k)),
+        return (np.zeros((self.nb, 2 * self.kl + self.ku + 1)), np.zeros((self.nb, self.k)),
                 np.zeros((self.k, self.nb)), np.zeros((N, N)))
 
     @classmethod
