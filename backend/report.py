@@ -22,8 +22,8 @@ import json
 import math
 
 import frontend
+from engines.studies.compare import SIGNIFICANT
 
-SIGNIFICANT = 0.02  # Relative differences below this are "not significant", as in the thesis' appendix.
 MAX_TABLE_ROWS = 2000  # Sweep rows shown in the table (all are in the CSV).
 QUANTITY_TITLES = {
     "omega_rad_s": ("Angular velocity of crank 1", "rad/s"),
@@ -143,6 +143,11 @@ def _title(quantity: str) -> tuple[str, str]:
     return QUANTITY_TITLES.get(quantity, (quantity, ""))
 
 
+def _constant_by_definition(difference: dict) -> bool:
+    """The kinetostatic model runs at constant speed: a relative speed difference to it means nothing."""
+    return difference["quantity"] == "omega_rad_s" and difference["reference"] == "kinetostatic"
+
+
 def _compare_sections(result: dict, figures: _Figures) -> str:
     scalars, series = result.get("scalars", {}), result.get("series", {})
     grid = series.get("shaft_deg", [])
@@ -158,6 +163,8 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
         title, unit = _title(d["quantity"])
         rel = d.get("relative_difference")
         verdict = "not significant" if rel is None or rel < SIGNIFICANT else ""
+        if _constant_by_definition(d):
+            rel, verdict = None, "kinetostatic speed constant by definition"
         rows.append([_e(title), _e(d["reference"]), _num(d["mbs_value"]), _num(d["reference_value"]),
                      _num(abs(d["mbs_value"] - d["reference_value"])), _num(d["mbs_amplitude"]), _pct(rel),
                      _num(d["angle_deg"], 1), _e(verdict)])
@@ -184,7 +191,10 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
         parts.append(figures.add(traces, {"xaxis": {"title": {"text": "shaft angle [deg]"}},
                                           "yaxis": {"title": {"text": f"{title} [{unit}]"}}}))
         head = ["values of biggest difference: MBS", d["reference"], "difference", "amplitude MBS", "rel. difference"]
-        if rel is None or rel < SIGNIFICANT:
+        if _constant_by_definition(d):
+            cells = [_num(d["mbs_value"]), _num(d["reference_value"]), _num(abs(d["mbs_value"] - d["reference_value"])),
+                     _num(d["mbs_amplitude"]), "- (kinetostatic speed constant by definition)"]
+        elif rel is None or rel < SIGNIFICANT:
             cells = ["-", "-", "-", _num(d["mbs_amplitude"]), "not significant" if rel is not None else "-"]
         else:
             cells = [_num(d["mbs_value"]), _num(d["reference_value"]),

@@ -42,6 +42,46 @@ export function anglesFromFiringOrder(orderText, intervalText, count, cycle) {
   return out;
 }
 
+const AXIAL_PITCH_M = 0.09; // Axial distance of a new cylinder from the last one when they do not tell.
+const ANGLE_TOL_DEG = 1e-6; // Firing intervals closer than this are equal.
+
+const mod = (a, m) => ((a % m) + m) % m;
+
+/**
+ * Append a cylinder with the next angle of an even firing sequence: when the firing intervals are even
+ * (or there is one cylinder) all cylinders are re-spaced to cycle/(n+1) in their firing order with the new
+ * one last; otherwise the new one fires in the middle of the longest interval. Each cylinder keeps its
+ * offset between firing and TDC angle (V-engines); the new one takes the last cylinder's bank and offset.
+ */
+export function addCylinder(spec) {
+  const cycleDeg = spec.cycle === "two_stroke" ? 360 : 720;
+  const first = spec.cycle === "two_stroke" ? 0 : 360;
+  const cyls = spec.cylinders;
+  const last = cyls.at(-1) ?? { tdc_deg: 0, firing_deg: first, bank_deg: 0, axial_position_m: -AXIAL_PITCH_M };
+  const pitch = cyls.length > 1 ? (last.axial_position_m ?? 0) - (cyls.at(-2).axial_position_m ?? 0) : AXIAL_PITCH_M;
+  const offset = (c) => mod((c.firing_deg ?? 0) - (c.tdc_deg ?? 0), 360);
+  const order = cyls.map((c, i) => [mod((c.firing_deg ?? 0) - first, cycleDeg), i]).sort((a, b) => a[0] - b[0]);
+  const gaps = order.map(([a], k) => mod((order[(k + 1) % order.length][0] - a), cycleDeg) || cycleDeg);
+  const even = gaps.every((g) => Math.abs(g - gaps[0]) < ANGLE_TOL_DEG);
+  const added = { ...last, axial_position_m: (last.axial_position_m ?? 0) + (pitch || AXIAL_PITCH_M) };
+  const place = (c, firing) => {
+    const o = offset(c);
+    c.firing_deg = mod(firing, cycleDeg);
+    c.tdc_deg = mod(c.firing_deg - o, 360);
+  };
+  if (!cyls.length || even) {
+    const step = cycleDeg / (cyls.length + 1);
+    const start = cyls.length ? order[0][0] : 0;
+    order.forEach(([, i], k) => place(cyls[i], first + start + k * step));
+    place(added, first + start + cyls.length * step);
+  } else {
+    const k = gaps.indexOf(Math.max(...gaps));
+    place(added, first + order[k][0] + gaps[k] / 2);
+  }
+  cyls.push(added);
+  return added;
+}
+
 function numberInput(label, path, unit, value) {
   const input = document.createElement("input");
   input.type = "number";
@@ -132,9 +172,9 @@ export function renderCylinders(root, state, changed) {
   const add = document.createElement("button");
   add.type = "button";
   add.textContent = "Add cylinder";
+  add.title = "Add a cylinder next to the last one; an even firing sequence stays even (the new cylinder fires last)";
   add.addEventListener("click", () => {
-    const last = spec.cylinders.at(-1) ?? { tdc_deg: 0, firing_deg: 360, bank_deg: 0, axial_position_m: -0.09 };
-    spec.cylinders.push({ ...last, axial_position_m: (last.axial_position_m ?? 0) + 0.09 });
+    addCylinder(spec);
     expandCrankshaft(spec);
     renderCylinders(root, state, changed);
     changed("cylinders");

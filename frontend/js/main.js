@@ -13,6 +13,7 @@ import { decodeSetup, encodeSetup, saveSetup, loadStoredSetup } from "./share.js
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
 const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is asked.
 const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas preview job.
+const CUSTOM = "custom"; // Preset selector value once the set-up is edited (or opened from a file).
 
 // Options each model takes from the solver settings (a model that rejects one gets it dropped).
 const MODEL_OPTIONS = {
@@ -49,12 +50,28 @@ function setSpec(spec, options) {
 }
 
 function changed(path = "") {
+  markCustom();
   if (path === "cycle") renderCylinders($("#cylinders"), state, changed);
   if (path === "gas.kind") renderGasTables($("#gas-tables"), state, changed);
   form.fill(state);
   if (path.startsWith("cylinders")) updateSectionSelects();
   scheduleValidate();
   persist();
+}
+
+/** Once the set-up differs from the loaded preset the selector says "custom" and the preset's name "modified". */
+function markCustom() {
+  const select = $("#preset");
+  if (!state.preset || select.value !== state.preset.name || JSON.stringify(state.spec) === state.preset.json) return;
+  if (state.spec.name === state.preset.specName) state.spec.name = `${state.spec.name} (modified)`;
+  select.value = CUSTOM;
+  select.title = `edited from ${state.preset.name}`;
+}
+
+/** Load a preset into the form and remember it, so that an edit can be told apart. */
+async function loadPreset(name) {
+  setSpec(await api.getPreset(name));
+  state.preset = { name, json: JSON.stringify(state.spec), specName: state.spec.name };
 }
 
 let persistTimer = 0;
@@ -137,7 +154,8 @@ function updateSectionSelects() {
 
 function redraw() {
   const visible = runs.visible();
-  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options, cycleDeg: cycleDeg(), legendEl: $("#angle-legend") });
+  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options,
+    cycleDeg: cycleDeg(), legendEl: $("#angle-legend"), difference: $("#difference-view").checked });
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
 }
@@ -148,7 +166,7 @@ function onProgress(run) {
   $("#progress").value = active.length ? shown.progress ?? 0 : run.status === "succeeded" ? 1 : 0;
   $("#progress-label").textContent = active.length
     ? `${shown.name}: ${shown.status} ${Math.round(100 * (shown.progress ?? 0))} %${shown.message ? ` — ${shown.message}` : ""}`
-    : `${run.name}: ${run.status}`;
+    : `${run.name}: ${run.status}${run.status === "failed" && run.message ? ` — ${run.message}` : ""}`;
   $("#cancel").disabled = active.length === 0;
 }
 
@@ -197,15 +215,15 @@ async function initPresets(preferred) {
     const o = new Option(p.name, p.name);
     o.title = p.description ?? "";
     return o;
-  }));
+  }), new Option("custom (edited set-up)", CUSTOM));
   select.addEventListener("change", async () => {
-    if (!select.value) return;
-    setSpec(await api.getPreset(select.value));
+    if (!select.value || select.value === CUSTOM) return;
+    await loadPreset(select.value);
     select.title = presets.find((p) => p.name === select.value)?.description ?? "";
   });
   if (preferred) {
     select.value = presets.some((p) => p.name === preferred) ? preferred : "";
-    if (select.value) setSpec(await api.getPreset(select.value));
+    if (select.value) await loadPreset(select.value);
   }
 }
 
@@ -227,10 +245,12 @@ function initShare() {
     if (!file) return;
     try {
       setSpec(JSON.parse(await file.text()));
-      $("#preset").value = "";
+      $("#preset").value = CUSTOM;
+      $("#server-status").textContent = `opened ${file.name}`; // replaces an earlier file's error
     } catch (err) {
       $("#server-status").textContent = `${file.name}: ${err.message}`;
     }
+    e.target.value = ""; // the same file can be opened again
   });
   for (const button of document.querySelectorAll("button.png")) {
     button.setAttribute("aria-label", `Download ${button.closest(".card").querySelector("h2").textContent} as PNG`);
@@ -249,6 +269,7 @@ async function main() {
   $("#cancel").addEventListener("click", () => runs.cancelAll());
   $("#section-select").addEventListener("change", redraw);
   $("#sweep-section-select").addEventListener("change", redraw);
+  $("#difference-view").addEventListener("change", redraw);
   initShare();
   api.getHealth().then((h) => { $("#server-status").textContent = `server ${h.status} · ${h.version ?? ""}`; }).catch(() => { $("#server-status").textContent = "server unreachable"; });
 

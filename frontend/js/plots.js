@@ -1,20 +1,14 @@
 // Plotly figures: traces built from the kept runs, drawn with Plotly.react and a constant uirevision
-// so that a user's zoom survives new data. Model colours are fixed; runs differ by dash.
+// so that a user's zoom survives new data. Each model has its colour, dash and width (js/palette.json,
+// shared with the HTML report) so that curves which agree stay visible; other set-ups change the dash.
 
+import MODEL_PALETTE from "./palette.json" with { type: "json" };
 import { splitResult, criticalSpeeds, naturalFrequencies, modeShapes } from "./results.js";
 import { fmt } from "./units.js";
 
 const UIREVISION = "cranksim"; // constant: zoom and legend state survive Plotly.react
 
-export const MODEL_STYLE = {
-  mbs: { label: "MBS", color: "#d62728" },
-  "mbs-runup": { label: "MBS run-up", color: "#ff7f0e" },
-  kinetostatic: { label: "kinetostatic", color: "#1f77b4" },
-  analytic: { label: "analytic", color: "#2ca02c" },
-  frequency: { label: "frequency", color: "#9467bd" },
-  "frequency-sweep": { label: "frequency sweep", color: "#9467bd" },
-  compare: { label: "Compare", color: "#555555" },
-};
+export const MODEL_STYLE = MODEL_PALETTE.models;
 const DRAW_ORDER = ["kinetostatic", "analytic", "frequency", "frequency-sweep", "mbs-runup", "mbs", "compare"];
 const DASHES = ["solid", "dash", "dot", "dashdot", "longdash", "longdashdot"];
 const PALETTE = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666"];
@@ -60,54 +54,107 @@ function angleLayout(yTitle, cycleDeg, empty) {
   return layout;
 }
 
+/** The model's dash for the first set-up shown, then one dash per further set-up. */
+const dashFor = (style, run) => (run.dash ? DASHES[run.dash % DASHES.length] : style.dash ?? "solid");
+
 function line(part, run, x, y, suffix = "", extra = {}) {
   const style = MODEL_STYLE[part.model] ?? { label: part.model, color: "#333" };
+  const color = extra.color ?? style.color;
+  const dash = dashFor(style, run);
+  const width = extra.width ?? style.width ?? 1.8;
+  const opacity = (style.opacity ?? 1) * (extra.opacity ?? 1);
   return {
     type: "scatter",
     mode: "lines",
     name: `${style.label}${suffix} · ${run.tag}`,
     x: f64(x),
     y: f64(y),
-    line: { color: extra.color ?? style.color, dash: DASHES[run.dash % DASHES.length], width: extra.width ?? 1.8 },
-    opacity: extra.opacity ?? 1,
-    legendgroup: `${run.key}-${part.model}`,
-    meta: { run: run.key, model: part.model, key: `${style.label} · ${run.tag}`, color: extra.color ?? style.color, dash: DASHES[run.dash % DASHES.length] },
+    line: { color, dash, width },
+    opacity,
+    meta: { run: run.key, model: part.model, key: `${style.label} · ${run.tag}`, color, dash, width, opacity: style.opacity ?? 1 },
     showlegend: extra.showlegend ?? true,
     hovertemplate: `%{x:.1f}, %{y:.4g}<extra>${style.label}</extra>`,
   };
 }
 
-/** Traces of the four shaft-angle plots for the visible runs: `{plotId: [trace]}`. */
-export function angleTraces(runs, section) {
+// The curve each model is read against in the difference view (the references of Table 14).
+const REFERENCE = { "plot-section": "frequency" };
+const DEFAULT_REFERENCE = "kinetostatic";
+
+/** The curves of the four shaft-angle plots: `{plotId: [{run, part, suffix, x, y, extra}]}`. */
+function angleCurves(runs, section) {
   const out = Object.fromEntries(ANGLE_PLOTS.map((p) => [p.id, []]));
   // MBS drawn last, on top: it is the curve the others are read against.
   const pairs = runs.flatMap((run) => splitResult(run.result).map((part) => [run, part]));
   pairs.sort((a, b) => DRAW_ORDER.indexOf(a[1].model) - DRAW_ORDER.indexOf(b[1].model));
+  const add = (plot, run, part, x, y, suffix = "", extra = {}) => out[plot].push({ run, part, x, y, suffix, extra });
   for (const [run, part] of pairs) {
     const s = part.series;
     const n = seriesLen(s);
     if (!n) continue;
     const x = s.shaft_deg;
-    if (Array.isArray(s.omega_rad_s) && s.omega_rad_s.length === n) out["plot-omega"].push(line(part, run, x, s.omega_rad_s));
+    if (Array.isArray(s.omega_rad_s) && s.omega_rad_s.length === n) add("plot-omega", run, part, x, s.omega_rad_s);
     else if (Number.isFinite(part.scalars.omega_rad_s) && part.model === "kinetostatic") {
-      out["plot-omega"].push(line(part, run, x, new Array(n).fill(part.scalars.omega_rad_s)));
+      add("plot-omega", run, part, x, new Array(n).fill(part.scalars.omega_rad_s));
     }
-    if (s.free_force_vertical_n?.length === n) out["plot-force"].push(line(part, run, x, s.free_force_vertical_n, " vertical"));
+    if (s.free_force_vertical_n?.length === n) add("plot-force", run, part, x, s.free_force_vertical_n, " vertical");
     if (s.free_force_horizontal_n?.length === n && s.free_force_horizontal_n.some((v) => Math.abs(v) > 1e-9)) {
-      out["plot-force"].push(line(part, run, x, s.free_force_horizontal_n, " horizontal", { opacity: 0.55 }));
+      add("plot-force", run, part, x, s.free_force_horizontal_n, " horizontal", { opacity: 0.55 });
     }
-    if (s.torque_nm?.length === n) out["plot-torque"].push(line(part, run, x, s.torque_nm));
+    if (s.torque_nm?.length === n) add("plot-torque", run, part, x, s.torque_nm);
     if (Array.isArray(s.section_moment_nm)) {
       s.section_moment_nm.forEach((arr, k) => {
         if (!Array.isArray(arr) || arr.length !== n) return;
         if (section !== "all" && Number(section) !== k + 1) return;
         const many = s.section_moment_nm.length > 1;
-        out["plot-section"].push(line(part, run, x, arr, ` section ${k + 1}`,
-          { opacity: section === "all" && many ? 1 - 0.6 * k / (s.section_moment_nm.length - 1 || 1) : 1 }));
+        add("plot-section", run, part, x, arr, ` section ${k + 1}`,
+          { opacity: section === "all" && many ? 1 - 0.6 * k / (s.section_moment_nm.length - 1 || 1) : 1 });
       });
     }
   }
   return out;
+}
+
+/** `y(x)` of a curve on a uniform grid over one cycle, at the angles `xq` (periodic linear interpolation). */
+function periodicAt(x, y, xq, cycleDeg) {
+  const n = x.length;
+  const dx = (x[n - 1] - x[0]) / (n - 1);
+  if (!(n > 1 && dx > 0 && Math.abs(n * dx - cycleDeg) < 1e-6 * cycleDeg)) {
+    return xq.length === n && xq.every((v, i) => Math.abs(v - x[i]) < 1e-9) ? Float64Array.from(y) : null;
+  }
+  return Float64Array.from(xq, (v) => {
+    const t = ((((v - x[0]) % cycleDeg) + cycleDeg) % cycleDeg) / dx;
+    const i = Math.floor(t);
+    const f = t - i;
+    return (1 - f) * y[i % n] + f * y[(i + 1) % n];
+  });
+}
+
+/** Each curve minus its reference model's curve of the same set-up (same run for Compare), as traces. */
+function differenceTraces(curves, plot, cycleDeg) {
+  const reference = REFERENCE[plot] ?? DEFAULT_REFERENCE;
+  const refLabel = MODEL_STYLE[reference]?.label ?? reference;
+  const setup = (run) => JSON.stringify(run.spec);
+  const traces = [];
+  for (const c of curves) {
+    if (c.part.model === reference) continue;
+    const candidates = curves.filter((r) => r.part.model === reference && r.suffix === c.suffix);
+    const ref = candidates.find((r) => r.run === c.run) ?? candidates.findLast((r) => setup(r.run) === setup(c.run));
+    const at = ref && periodicAt(ref.x, ref.y, c.x, cycleDeg);
+    if (!at) continue;
+    const t = line(c.part, c.run, c.x, Float64Array.from(c.y, (v, i) => v - at[i]), `${c.suffix} − ${refLabel}`, c.extra);
+    t.meta.key = `${MODEL_STYLE[c.part.model]?.label ?? c.part.model} − ${refLabel} · ${c.run.tag}`;
+    traces.push(t);
+  }
+  return traces;
+}
+
+/** Traces of the four shaft-angle plots for the visible runs: `{plotId: [trace]}`; `difference`: curve − reference. */
+export function angleTraces(runs, section, { difference = false, cycleDeg = 720 } = {}) {
+  const curves = angleCurves(runs, section);
+  return Object.fromEntries(Object.entries(curves).map(([plot, list]) => [plot, difference
+    ? differenceTraces(list, plot, cycleDeg)
+    : list.map((c) => line(c.part, c.run, c.x, c.y, c.suffix, c.extra))]));
 }
 
 const LABELLED_CRITICAL = 6; // Critical speeds marked in the sweep plot (the strongest orders).
@@ -129,7 +176,8 @@ function sweepFigure(runs, section) {
         const trace = line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, sweeps.length === 1 ? { color: PALETTE[k % PALETTE.length] } : {});
         if (sweeps.length > 1) trace.line.dash = DASHES[k % DASHES.length];
         if (sweeps.length === 1) {
-          trace.name = `section ${k + 1} (${MODEL_STYLE[part.model]?.label ?? part.model})`;
+          // Short names keep Plotly's legend to one row above the plot (the card title says what is shown).
+          trace.name = part.model === "frequency-sweep" ? `section ${k + 1}` : `section ${k + 1}, ${MODEL_STYLE[part.model]?.label ?? part.model}`;
           trace.line.dash = "solid";
         }
         traces.push(trace);
@@ -152,11 +200,13 @@ function sweepFigure(runs, section) {
   }
   const def = OTHER_PLOTS[0];
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Speed sweep to see the response against speed");
+  // The legend right of the plot area, never over it (the order labels of the critical speeds sit on top).
+  layout.legend = { orientation: "v", x: 1.01, xanchor: "left", y: 1, yanchor: "top", font: { size: 10 }, tracegroupgap: 0 };
   layout.shapes = shapes;
   layout.annotations.push(...annotations);
   if (annotations.length) {
     layout.margin.t = 20;
-    traces.push({ type: "scatter", mode: "lines", name: "critical speed (label: order)", x: [null], y: [null], hoverinfo: "skip",
+    traces.push({ type: "scatter", mode: "lines", name: "critical speed (order)", x: [null], y: [null], hoverinfo: "skip",
       line: { color: "#888", width: 1, dash: "dot" } });
   }
   return [traces, layout];
@@ -224,7 +274,8 @@ function pistonFigure(runs, cycleDeg) {
       if (!Array.isArray(cyl.piston_travel_m) || cyl.piston_travel_m.length !== seriesLen(part.series)) return;
       const t = line(part, run, part.series.shaft_deg, cyl.piston_travel_m.map((v) => v * 1000), ` cylinder ${i + 1}`, { color: PALETTE[i % PALETTE.length] });
       t.name = `cylinder ${i + 1}`;
-      t.line.dash = "solid";
+      Object.assign(t.line, { dash: "solid", width: 1.8 });
+      t.opacity = 1;
       traces.push(t);
     });
   }
@@ -242,7 +293,7 @@ function renderAngleLegend(el, traces) {
   el.replaceChildren(...[...seen.values()].map((m) => {
     const item = document.createElement("span");
     item.className = "legend-item";
-    item.innerHTML = `<svg width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="27" y2="5" stroke="${m.color}" stroke-width="2.2" stroke-dasharray="${dashArray[m.dash] ?? ""}"/></svg>`;
+    item.innerHTML = `<svg width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="27" y2="5" stroke="${m.color}" stroke-width="${Math.min(m.width ?? 2.2, 6)}" stroke-opacity="${m.opacity ?? 1}" stroke-dasharray="${dashArray[m.dash] ?? ""}"/></svg>`;
     item.append(document.createTextNode(m.key));
     return item;
   }));
@@ -254,12 +305,15 @@ function renderAngleLegend(el, traces) {
   }
 }
 
-/** Draw every result plot from the visible runs. */
-export function drawResults(runs, { section = "1", sweepSection = "all", options = {}, cycleDeg = 720, legendEl = null } = {}) {
-  const traces = angleTraces(runs, section);
+/** Draw every result plot from the visible runs; `difference`: the shaft-angle plots show curve − reference. */
+export function drawResults(runs, { section = "1", sweepSection = "all", options = {}, cycleDeg = 720, legendEl = null, difference = false } = {}) {
+  const traces = angleTraces(runs, section, { difference, cycleDeg });
   for (const p of ANGLE_PLOTS) {
-    const empty = traces[p.id].length ? "" : p.id === "plot-section" ? "Run MBS, Frequency or Compare for section moments" : "Run Kinetostatic, MBS or Compare";
-    const layout = angleLayout(p.y, cycleDeg, empty);
+    const reference = MODEL_STYLE[REFERENCE[p.id] ?? DEFAULT_REFERENCE].label;
+    const empty = traces[p.id].length ? ""
+      : difference ? `Difference view: run ${reference} and another model on the same set-up (or Compare)`
+        : p.id === "plot-section" ? "Run MBS, Frequency or Compare for section moments" : "Run Kinetostatic, MBS or Compare";
+    const layout = angleLayout(difference ? `Δ ${p.y} (− ${reference})` : p.y, cycleDeg, empty);
     layout.showlegend = false;
     layout.margin.t = 10;
     globalThis.Plotly.react(p.id, traces[p.id], layout, CONFIG);

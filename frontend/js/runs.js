@@ -88,8 +88,10 @@ export class Runs {
       await this.poll(run);
     } catch (err) {
       run.status = "failed";
-      run.message = err.fields?.length ? err.fields.map((f) => `${f.path}: ${f.message}`).join("; ") : err.message;
+      const why = err.fields?.length ? err.fields.map((f) => `${f.path}: ${f.message}`).join("; ") : err.message;
+      run.message = err.status === 422 ? `rejected: ${why}` : why;
       this.render();
+      this.onProgress(run); // the progress label and Cancel leave "submitting"
     }
     this.onChange();
     return run;

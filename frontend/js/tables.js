@@ -50,6 +50,9 @@ function quantityLabel(name) {
   return QUANTITIES[name] ?? String(name).replaceAll("_", " ");
 }
 
+/** The kinetostatic model runs at constant speed: its angular velocity has nothing to differ by. */
+const constantByDefinition = (row) => row.quantity === "omega_rad_s" && row.reference === "kinetostatic";
+
 /** The difference rows as a table; columns are the union of the row keys, in first-seen order. */
 export function renderDifferences(container, rows, title) {
   container.replaceChildren();
@@ -81,7 +84,10 @@ export function renderDifferences(container, rows, title) {
     for (const c of cols) {
       const td = document.createElement("td");
       const v = row[c];
-      if (typeof v === "number") {
+      if (c === "relative_difference" && constantByDefinition(row)) {
+        td.textContent = "– (kinetostatic speed is constant by definition)";
+        td.className = "note";
+      } else if (typeof v === "number") {
         td.className = "num";
         td.textContent = /relative|ratio/.test(c) && Math.abs(v) <= 10 ? `${fmt(100 * v, 3)} %` : fmt(v);
       } else if (c === "quantity") {

@@ -5,6 +5,7 @@ models, read the Plotly traces back from the plot divs, check a shared link repr
 and save screenshots for a person to look at (SCREENSHOT_DIR, default /tmp).
 """
 
+import json
 import os
 import re
 from pathlib import Path
@@ -151,3 +152,152 @@ def test_design_page(page, server_url):
     assert other.get_by_label("Flywheel inertia J_F [kg m²]").input_value() == expected
     other.close()
     assert not offsite, f"the page must work offline, but it fetched {offsite[:3]}"
+
+
+# --- Issue 18: readable overlays, a readable run list, no stale state -------------------------------------
+
+
+def start_page(page, preset=None):
+    page.goto("/")
+    page.wait_for_selector("body[data-ready=true]")
+    if preset:
+        page.select_option("#preset", preset)
+        page.wait_for_function("p => document.getElementById('preset').value === p", arg=preset)
+    page.wait_for_selector("#validation-status[data-state=valid]")
+
+
+def run_to_end(page, button_label):
+    """Click a run button, wait until that run is finished, return its run-list row."""
+    before = page.locator("#run-list li[data-status]").count()
+    page.get_by_role("button", name=button_label, exact=True).click()
+    page.wait_for_function(
+        "i => { const li = document.querySelectorAll('#run-list li[data-status]')[i];"
+        " return li && ['succeeded', 'failed', 'cancelled'].includes(li.dataset.status); }",
+        arg=before, timeout=JOB_TIMEOUT_MS)
+    return page.locator("#run-list li[data-status]").nth(before)
+
+
+def rendered_lines(page, plot_id):
+    """`[{name, stroke, width, dash, opacity, drawn}]` of the SVG lines Plotly drew, in trace order."""
+    return page.evaluate("""id => {
+        const div = document.getElementById(id);
+        return [...div.querySelectorAll('.scatterlayer .trace')].map((g, i) => {
+            const path = g.querySelector('path.js-line');
+            const css = path ? getComputedStyle(path) : {};
+            return {name: div.data[i].name, stroke: css.stroke, width: parseFloat(css.strokeWidth),
+                    dash: css.strokeDasharray,
+                    opacity: parseFloat(getComputedStyle(g).opacity) * parseFloat(css.strokeOpacity ?? 1),
+                    drawn: !!path && (path.getAttribute('d') || '').length > 100};
+        });
+    }""", plot_id)
+
+
+def box(page, selector):
+    return page.locator(selector).first.bounding_box()
+
+
+def overlap(a, b):
+    return not (a["x"] + a["width"] <= b["x"] or b["x"] + b["width"] <= a["x"]
+                or a["y"] + a["height"] <= b["y"] or b["y"] + b["height"] <= a["y"])
+
+
+def test_identical_curves_are_both_visible_and_their_difference_can_be_shown(page):
+    start_page(page, "thesis-4cyl-gas")
+    run_to_end(page, "Kinetostatic")
+    run_to_end(page, "Analytic")
+    page.wait_for_function("() => document.getElementById('plot-force').data.length === 2")
+    kin, ana = (traces(page, "plot-force")[i]["y"] for i in (0, 1))
+    amplitude = max(kin) - min(kin)
+    # The two free forces agree to a fraction of a per cent (interpolated on the finer grid) ...
+    assert len(kin) == len(ana) and max(abs(a - b) for a, b in zip(kin, ana, strict=True)) < 0.01 * amplitude
+    lines = {t["name"].split(" ")[0]: t for t in rendered_lines(page, "plot-force")}
+    assert set(lines) == {"kinetostatic", "analytic"} and all(t["drawn"] for t in lines.values())
+    k, a = lines["kinetostatic"], lines["analytic"]
+    # ... and are drawn so that both show: the reference a wide light band, the other dashed on top.
+    assert (k["width"], k["dash"], k["opacity"]) != (a["width"], a["dash"], a["opacity"])
+    assert k["width"] >= 2 * a["width"] and a["dash"] not in ("", "none") and k["stroke"] != a["stroke"]
+    legend = page.locator("#angle-legend .legend-item svg line")
+    widths = {float(legend.nth(i).get_attribute("stroke-width")) for i in range(legend.count())}
+    assert widths == {k["width"], a["width"]}  # the legend's samples as drawn
+
+    page.get_by_label("Difference view: curve − reference").check()
+    page.wait_for_function("() => document.getElementById('plot-force').data.length === 1")
+    (diff,) = traces(page, "plot-force")
+    assert diff["name"].startswith("analytic vertical − kinetostatic")
+    assert 0 < max(abs(v) for v in diff["y"]) < 0.01 * amplitude
+    assert page.locator("#plot-force .ytitle").text_content().startswith("Δ")
+    page.get_by_label("Difference view: curve − reference").uncheck()
+    page.wait_for_function("() => document.getElementById('plot-force').data.length === 2")
+
+
+def test_long_failure_advice_is_readable_in_full(page):
+    start_page(page, "thesis-2cyl-gas")
+    page.get_by_label("Load kind").select_option("constant")  # 10 Nm against the mean gas moment: no steady state
+    page.get_by_label("Load moment [Nm]").fill("10")
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    row = run_to_end(page, "Analytic")
+    assert row.get_attribute("data-status") == "failed"
+    status = row.locator(".status")
+    text = status.inner_text()
+    assert len(text) > 200 and "no steady state" in text and text.rstrip().endswith("Nm.")  # the advice, to its end
+    fits = status.evaluate("el => [el.scrollWidth <= el.clientWidth + 1, el.scrollHeight <= el.clientHeight + 1,"
+                           " getComputedStyle(el).textOverflow, getComputedStyle(el).whiteSpace]")
+    assert fits[:2] == [True, True] and fits[3] != "nowrap", fits
+    shown, within = box(page, "#run-list li[data-status=failed] .status"), box(page, "#run-list")
+    assert shown["y"] >= within["y"] - 1 and shown["y"] + shown["height"] <= within["y"] + within["height"] + 1
+    assert shown["x"] >= within["x"] - 1 and shown["x"] + shown["width"] <= within["x"] + within["width"] + 1
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_failure_advice.png"))
+
+
+def test_progress_label_resets_after_a_rejected_submit(page):
+    start_page(page)
+    page.get_by_label("Rod length l [mm]").fill("30")  # shorter than the crank: the server rejects the job
+    page.wait_for_selector("#validation-status[data-state=invalid]")
+    row = run_to_end(page, "Kinetostatic")
+    assert row.get_attribute("data-status") == "failed" and "rejected" in row.inner_text()
+    label = page.locator("#progress-label").inner_text()
+    assert "submitting" not in label and "failed" in label and "rod_length" in label
+    assert page.locator("#cancel").is_disabled()
+
+
+@pytest.mark.parametrize("width", [1280, 1600])
+def test_sweep_legend_beside_the_plot_and_axis_title_whole(page, width):
+    page.set_viewport_size({"width": width, "height": 900})
+    start_page(page, "thesis-4cyl-gas")
+    page.get_by_label("Sweep step [rpm]").fill("50")
+    assert run_to_end(page, "Speed sweep").get_attribute("data-status") == "succeeded"
+    page.wait_for_selector("#plot-sweep .legend .traces")
+    legend, area, div = box(page, "#plot-sweep .legend"), box(page, "#plot-sweep .nsewdrag"), box(page, "#plot-sweep")
+    assert not overlap(legend, area), (legend, area)
+    assert legend["x"] + legend["width"] <= div["x"] + div["width"] + 1
+    title = box(page, "#plot-sweep .ytitle")
+    assert title["y"] >= div["y"] and title["y"] + title["height"] <= div["y"] + div["height"], (title, div)
+    assert title["x"] >= div["x"] and area["height"] >= 200
+    page.locator("#plot-sweep").scroll_into_view_if_needed()
+    page.locator("#plot-sweep").screenshot(path=str(SCREENSHOT_DIR / f"cranksim_sweep_{width}.png"))
+
+
+def test_edits_make_the_set_up_custom_and_files_replace_old_errors(page):
+    start_page(page, "thesis-4cyl-gas")
+    name = page.get_by_label("Name", exact=True)
+    preset_name = name.input_value()
+    page.get_by_label("Speed n [rpm]").fill("3000")
+    page.wait_for_function("() => document.getElementById('preset').value === 'custom'")
+    assert page.locator("#preset option:checked").inner_text().startswith("custom")
+    assert name.input_value() == f"{preset_name} (modified)"
+
+    # Add cylinder on an even 4-cylinder (180 deg apart): five cylinders 144 deg apart, the new one last.
+    page.get_by_role("button", name="Add cylinder").click()
+    firing = [float(page.get_by_label(f"Cylinder {i} Firing angle [°]").input_value()) for i in range(1, 6)]
+    assert sorted((f - 360) % 720 for f in firing) == pytest.approx([0, 144, 288, 432, 576])
+    assert (firing[4] - 360) % 720 == pytest.approx(576)
+    assert page.locator("#firing-intervals").input_value() == "144"
+
+    # A bad file's error goes when a good file is opened.
+    page.set_input_files("#open-spec", files=[{"name": "bad.json", "mimeType": "application/json", "buffer": b"{oops"}])
+    page.wait_for_function("() => document.getElementById('server-status').textContent.startsWith('bad.json')")
+    good = json.dumps(page.request.get("/api/presets/thesis-1cyl-gas").json()).encode()
+    page.set_input_files("#open-spec", files=[{"name": "good.json", "mimeType": "application/json", "buffer": good}])
+    page.wait_for_function("() => document.getElementById('server-status').textContent === 'opened good.json'")
+    assert page.locator("#preset").input_value() == "custom"
+    page.wait_for_selector("#validation-status[data-state=valid]")
