@@ -2,11 +2,14 @@
 and the bounds on queued and stored work hold."""
 
 import os
+import socket
+import subprocess
 import time
 import zlib
 
 import httpx
 
+from backend.jobs import lifeline
 from backend.jobs.store import PRUNED_RESULT, JobStore
 from backend.jobs.testing import NAME as SLEEP
 from tests.backend.conftest import pid_alive, wait_for
@@ -70,6 +73,13 @@ def test_sigkill_of_the_server_leaves_no_worker_and_a_restart_runs_each_job_once
                 assert job["attempts"] == 2 and job["worker_pid"] not in pids, job  # once more, in a new process
                 result = client.get(f"/api/jobs/{job_id}/result").json()
                 assert result["status"] == "succeeded"
+            # a non-numeric Content-Length never reaches the app behind uvicorn (h11 answers a plain-text 400,
+            # see backend/middleware.py); it must not be a 5xx, and the server keeps serving
+            with socket.create_connection(("127.0.0.1", server.port), timeout=5) as raw:
+                raw.sendall(b"POST /api/validate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                            b"Content-Length: abc\r\n\r\n{}")
+                assert raw.recv(100).startswith(b"HTTP/1.1 400")
+            assert client.get("/api/health").json()["status"] == "ok"
     finally:
         server.stop()
 
@@ -134,3 +144,17 @@ def test_data_quota_drops_the_oldest_results_first(tmp_path):
     assert store.get(ids[0]).message == PRUNED_RESULT and store.get(ids[0]).status == "succeeded"
     assert store.get(running.id).status == "running"
     assert store.enforce_quota(quota) == 0 and store.enforce_quota(0) == 0
+
+
+def test_leftover_killer_spares_what_is_not_an_orphaned_worker(tmp_path):
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    env = {**os.environ, lifeline.SERVER_PID_ENV: str(dead.pid)}  # a "server" that is gone ...
+    other = subprocess.Popen(["sleep", "30"], env=env)  # ... but not a forkserver process
+    try:
+        assert not lifeline.orphaned_worker(other.pid) and not lifeline.orphaned_worker(os.getpid())
+        assert lifeline.kill_leftovers([other.pid, os.getpid(), 0, None, dead.pid]) == []
+        assert pid_alive(other.pid)
+    finally:
+        other.kill()
+        other.wait()
