@@ -6,7 +6,7 @@ import re
 import pytest
 
 from backend.cli import main
-from backend.report import plotly_js, render_report
+from backend.report import model_styles, plotly_js, render_report
 from engines.models import run_model
 from engines.presets import preset
 
@@ -29,6 +29,11 @@ def test_compare_report_is_self_contained_and_in_appendix_structure(compare_resu
                  "Solver settings", "steps_per_rev", "description JSON", "two-cylinder with gas"):
         assert text in page, text
     assert page.count("Plotly.newPlot(") >= 3
+    styles = model_styles()  # the page's palette (frontend/js/palette.json), not colours of its own
+    for model in ("mbs", "kinetostatic"):
+        assert json.dumps({"color": styles[model]["color"], "dash": styles[model]["dash"],
+                           "width": styles[model]["width"]}) in page
+    assert "kinetostatic speed constant by definition" in page  # not a percentage of a constant
     free_force = next(d for d in compare_result["scalars"]["differences"] if d["quantity"] == "free_force_vertical_n")
     assert f"{free_force['mbs_amplitude']:.2f}" in page
 
