@@ -14,7 +14,7 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
 WORKDIR /app
 COPY . /app
 # The MBS run compiles the numba kernels into the package's cache, so the first job starts fast.
-RUN pip install -c constraints.txt /app \
+RUN pip install -c constraints.txt '/app[fast]' \
     && cranksim preset thesis-2cyl-gas > /tmp/warm.json \
     && cranksim run /tmp/warm.json --model mbs -o steps_per_rev=50 -o settle_cycles=0 > /dev/null \
     && rm /tmp/warm.json \

@@ -11,7 +11,7 @@ $(BIN)/python:
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test,fast]'
 	touch $(STAMP)
 
 run: $(STAMP)
@@ -20,8 +20,10 @@ run: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check engines backend tests bench
 
+# Two legs: everything with numba (the compiled MBS path), then the MBS tests on the numpy path alone.
 test: $(STAMP) lint
 	$(BIN)/python -m pytest -q
+	CRANKSIM_NUMBA=0 $(BIN)/python -m pytest -q -p no:cacheprovider tests/engines/mbs tests/engines/cranktrain_mbs
 
 bench: $(STAMP)
 	$(BIN)/python -m bench

@@ -13,6 +13,7 @@ from engines.gas.pressure import mean_gas_moment_nm
 from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic
 from engines.presets import preset
 from engines.rigid_shaft.analytic import AnalyticOptions, run_analytic
+from tests.engines.mbs.compiled_path import requires_compiled
 
 QUANTITIES = ("free_force_vertical_n", "free_force_horizontal_n", "torque_nm")
 
@@ -135,6 +136,7 @@ def test_short_run_up_follows_the_ramp_and_can_be_cancelled():
     assert cancelled.status == "cancelled"
 
 
+@requires_compiled
 def test_gas_force_and_drive_are_built_in_laws_so_the_run_is_compiled():
     from engines.cranktrain_mbs.assembly import build_model, gas_force_law, pin_offsets_rad
     from engines.gas.pressure import gas_force_n
@@ -175,6 +177,7 @@ def test_cranktrain_jacobian_against_finite_differences():
     assert_allclose(dfdq, fd, atol=1e-6 * np.abs(dfdq).max())
 
 
+@requires_compiled
 def test_compiled_path_equals_numpy_path_on_the_cranktrain():
     """Same scheme, same Newton iterations: series agree to round-off (measured ~1e-12 of the amplitude)."""
     spec = preset("thesis-2cyl-gas")
