@@ -45,9 +45,13 @@ class ApiError(Exception):
 
 
 def spec_error(err: SpecError, prefix: str = "") -> ApiError:
-    """422 for an engine SpecError, its field path put under ``prefix``."""
-    path = err.prefixed(prefix).field if prefix and err.field else (err.field or prefix)
-    return ApiError(422, f"{path}: {err.message}" if path else err.message, [{"path": path, "message": err.message}])
+    """422 for an engine SpecError (every field of a SpecErrors), its field paths put under ``prefix``."""
+    fields = []
+    for one in err.errors:
+        path = one.prefixed(prefix).field if prefix and one.field else (one.field or prefix)
+        fields.append({"path": path, "message": one.message})
+    first = fields[0]
+    return ApiError(422, f"{first['path']}: {first['message']}" if first["path"] else first["message"], fields)
 
 
 def loc_path(loc) -> str:

@@ -51,8 +51,12 @@ def _field(f: dataclasses.Field, info: fd.FieldInfo):
     if info.kind == "object":
         model = edge_model(info.cls)
         extra = {"title": info.label} if info.label else {}
+        if info.nullable:
+            return model | None, Field(None, json_schema_extra=extra)
         if default is dataclasses.MISSING:
             return model, Field(..., json_schema_extra=extra)
+        if info.nullable:
+            return model | None, Field(None, json_schema_extra=extra)
         return model, Field(default_factory=model, json_schema_extra=extra)
     if info.kind == "objects":
         model = edge_model(info.cls)
@@ -76,4 +80,4 @@ def edge_model(cls) -> type[BaseModel]:
 
 
 CranktrainIn = edge_model(Cranktrain)
-MIRRORS = {model: cls.__name__ for cls, model in _MODELS.items()}  # Edge model -> dataclass name.
+MIRRORS = {model: cls for cls, model in _MODELS.items()}  # Edge model -> the dataclass it is made from.

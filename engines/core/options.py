@@ -9,7 +9,7 @@ from dataclasses import fields
 
 from engines.description import fields as fd
 from engines.description.constants import INERTIA_MODELS, MAX_HARMONICS, MAX_SPEED_RPM, STATIC_MOMENTS
-from engines.description.errors import SpecError
+from engines.description.errors import SpecError, SpecErrors
 
 
 def step_deg(default: float = 0.5):
@@ -88,6 +88,9 @@ def parse_options(cls, data: dict | None):
     unknown = sorted(set(data) - set(names), key=str)
     if unknown:
         raise SpecError(f"options.{unknown[0]}", f"unknown option; allowed: {', '.join(names) or 'none'}")
+    several = fd.leaf_errors(cls, data)
+    if len(several) > 1:  # every option out of its own range at once
+        raise SpecErrors([e.prefixed("options") for e in several])
     try:
         return cls(**data)
     except SpecError as err:

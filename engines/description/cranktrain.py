@@ -125,13 +125,13 @@ class Crankshaft:
     """
 
     stiffness_nm_per_rad: tuple[float, ...] = fd.numbers(
-        (400000.0,), **SECTION_RANGE, unit="Nm/rad", display="knm_rad", label="Stiffness c",
+        (400000.0,), **SECTION_RANGE, unit="Nm/rad", display="knm_rad", label="Stiffness c", per="section",
         help="one per section between neighbouring cranks, or one for all")
     relative_damping_nms_per_rad: tuple[float, ...] = fd.numbers(
-        (2.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Relative damping b",
+        (2.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Relative damping b", per="section",
         help="one per section, or one for all")
     absolute_damping_nms_per_rad: tuple[float, ...] = fd.numbers(
-        (0.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Absolute damping",
+        (0.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Absolute damping", per="crank",
         help="one per crank (to ground), or one for all")
 
     def __post_init__(self):

@@ -21,7 +21,7 @@ from dataclasses import MISSING
 from typing import Any
 
 from engines.description import checks
-from engines.description.errors import SpecError
+from engines.description.errors import SpecError, SpecErrors
 
 META = "cranksim"  # Key of a field's FieldInfo in dataclasses.field(metadata=...).
 KINDS = ("number", "integer", "choice", "boolean", "text", "numbers", "object", "objects", "mapping", "any")
@@ -49,6 +49,7 @@ class FieldInfo:
     max_length : longest text, or most list items
     cls : the nested dataclass of an "object"/"objects" field
     scalar : a "numbers" field also takes one number (one for all); False: a list only
+    per : what a list's values belong to: "section" (between neighbouring cranks), "crank", or ""
     """
 
     kind: str
@@ -67,6 +68,7 @@ class FieldInfo:
     max_length: int | None = None
     cls: type | None = None
     scalar: bool = True
+    per: str = ""
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -171,16 +173,18 @@ def text(default=MISSING, *, max_length=200, label="", help=""):
 
 
 def numbers(default=MISSING, *, lo=None, hi=None, lo_open=False, hi_open=False, unit="", label="", help="",
-            display="", max_length=None, scalar=True):
+            display="", max_length=None, scalar=True, per="", nullable=False):
     """A number or a list of numbers (one per section or crank, or one for all), stored as a tuple;
     ``scalar=False``: a list only."""
     return _field(FieldInfo("numbers", unit, lo, hi, lo_open, hi_open, label=label, help=help, display=display,
-                            max_length=max_length, scalar=scalar), default)
+                            max_length=max_length, scalar=scalar, per=per, nullable=nullable), default)
 
 
-def nested(cls: type, *, required=False, label="", help=""):
-    """A nested description object (its own dataclass)."""
-    info = FieldInfo("object", cls=cls, label=label, help=help)
+def nested(cls: type, *, required=False, nullable=False, label="", help=""):
+    """A nested description object (its own dataclass); ``nullable=True``: optional, None (absent) by default."""
+    info = FieldInfo("object", cls=cls, label=label, help=help, nullable=nullable)
+    if nullable:
+        return _field(info, None)
     return _field(info) if required else _field(info, default_factory=cls)
 
 
@@ -253,8 +257,41 @@ def parse(cls, data, path: str = "") -> Any:
     """An instance of the declared dataclass ``cls`` from its JSON form; SpecError names the full path.
 
     Unknown keys are refused with the list of allowed ones; nested objects and lists of objects are
-    parsed recursively; a missing required field is named.
+    parsed recursively; a missing required field is named. Every field's own check runs first, over the
+    whole tree: when several fields are out of range, :class:`SpecErrors` names them all; the rules
+    between fields run once each field is valid.
     """
+    errors = leaf_errors(cls, data, path)
+    if len(errors) > 1:
+        raise SpecErrors(errors)
+    return _parse(cls, data, path)
+
+
+def leaf_errors(cls, data, path: str = "") -> list[SpecError]:
+    """The errors of every declared leaf field's own check in ``data`` (nested objects included)."""
+    out: list[SpecError] = []
+    if not isinstance(data, dict):
+        return out
+    known = {f.name: info(f) for f in dataclasses.fields(cls)}
+    for name, value in data.items():
+        fi = known.get(name)
+        sub = _join(path, str(name))
+        if fi is None:
+            continue
+        if fi.kind == "object" and isinstance(value, dict):
+            out += leaf_errors(fi.cls, value, sub)
+        elif fi.kind == "objects" and isinstance(value, list | tuple):
+            for i, item in enumerate(value[: fi.max_length or MAX_LIST]):
+                out += leaf_errors(fi.cls, item, f"{sub}[{i}]")
+        elif fi.kind not in ("object", "objects") and fi.only_when is None:
+            try:
+                fi.check(name, value)
+            except SpecError as err:
+                out.append(SpecError(_join(path, err.field), err.message))
+    return out
+
+
+def _parse(cls, data, path: str = "") -> Any:
     if not isinstance(data, dict):
         raise SpecError(path, f"must be an object, got {type(data).__name__}")
     known = {f.name: (f, info(f)) for f in dataclasses.fields(cls)}
@@ -266,12 +303,12 @@ def parse(cls, data, path: str = "") -> Any:
         f, fi = known[name]
         sub = _join(path, name)
         if fi is not None and fi.kind == "object" and value is not None:
-            value = parse(fi.cls, value, sub)
+            value = _parse(fi.cls, value, sub)
         elif fi is not None and fi.kind == "objects":
             if not isinstance(value, list | tuple):
                 raise SpecError(sub, f"must be a list of {fi.cls.__name__} objects")
             fi.check(sub, value)
-            value = tuple(parse(fi.cls, item, f"{sub}[{i}]") for i, item in enumerate(value))
+            value = tuple(_parse(fi.cls, item, f"{sub}[{i}]") for i, item in enumerate(value))
         kwargs[name] = value
     missing = [f.name for f in dataclasses.fields(cls) if f.name not in kwargs and is_required(f)]
     if missing:

@@ -86,6 +86,8 @@ def field_schema(info: fd.FieldInfo, default=dataclasses.MISSING, ref=None) -> d
         out["x-unit"] = info.unit
     if info.display:
         out["x-display-unit"] = info.display
+    if info.per:
+        out["x-per"] = info.per
     if info.only_when is not None:
         sibling, values = info.only_when
         out["x-only-when"] = {"field": sibling, "values": list(values)}

@@ -32,21 +32,13 @@ export const getHealth = () => request("GET", "/api/health");
 export const getPresets = () => request("GET", "/api/presets");
 export const getPreset = (name) => request("GET", `/api/presets/${encodeURIComponent(name)}`);
 export const validate = (spec) => request("POST", "/api/validate", spec);
+export const getSchema = () => request("GET", "/api/schema");
+export const validateOptions = (model, options) => request("POST", `/api/models/${encodeURIComponent(model)}/validate`, options);
 export const submitJob = (model, spec, options) => request("POST", "/api/jobs", { model, spec, options });
 export const getJob = (id) => request("GET", `/api/jobs/${id}`);
 export const getResult = (id) => request("GET", `/api/jobs/${id}/result`);
 export const cancelJob = (id) => request("DELETE", `/api/jobs/${id}`);
 export const resultCsvUrl = (id) => `/api/jobs/${id}/result?format=csv`;
 
-/** `{names, options}`: the models the server offers and, where it says, each one's option defaults. */
-export async function getModels() {
-  const data = await request("GET", "/api/models");
-  const list = Array.isArray(data) ? data : Array.isArray(data?.data) ? data.data : null;
-  const options = {};
-  if (list) {
-    const names = list.map((m) => (typeof m === "string" ? m : m.name)).filter(Boolean);
-    for (const m of list) if (m && typeof m === "object" && m.options && typeof m.options === "object") options[m.name] = m.options;
-    return { names, options };
-  }
-  return { names: data && typeof data === "object" ? Object.keys(data.models ?? data) : [], options };
-}
+/** `[{name, description, options, options_schema}]`: the models the server offers, their option defaults and schemas. */
+export const getModels = () => request("GET", "/api/models");

@@ -1,20 +1,15 @@
-// The cylinder table (TDC, firing, bank angle, axial position, absolute damping), the crankshaft
-// section table (stiffness, relative damping) and the firing-order helper.
+// The cylinder table (a column per cylinder field and per per-crank crankshaft list), the crankshaft
+// section table (a column per per-section list) and the firing-order helper. Columns, labels, units
+// and defaults come from the server's schema (schema.js).
 
-import { UNITS, fmtInput } from "./units.js";
+import { fmtInput } from "./units.js";
 import { setPath } from "./paths.js";
+import { defaultOf, fieldAt, isNullable, kindOf, labelOf, objectFields, rangeText, unitOf } from "./schema.js";
 
-const CYL_COLUMNS = [
-  { key: "tdc_deg", label: "TDC angle", unit: "deg" },
-  { key: "firing_deg", label: "Firing angle", unit: "deg" },
-  { key: "bank_deg", label: "Bank angle", unit: "deg" },
-  { key: "axial_position_m", label: "Axial position", unit: "mm" },
-];
-const SECTION_COLUMNS = [
-  { key: "stiffness_nm_per_rad", label: "Stiffness c", unit: "knm_rad" },
-  { key: "relative_damping_nms_per_rad", label: "Relative damping b", unit: "nms_rad" },
-];
-const ABS_DAMPING = { key: "absolute_damping_nms_per_rad", label: "Absolute damping", unit: "nms_rad" };
+/** `[[name, fieldSchema]]` of the cylinder's numeric fields. */
+const cylinderColumns = () => objectFields("Cylinder").filter(([, fs]) => ["number", "integer"].includes(kindOf(fs)));
+/** `[[name, fieldSchema]]` of the crankshaft lists with one value per `per` ("crank" or "section"). */
+const crankshaftColumns = (per) => objectFields("Crankshaft").filter(([, fs]) => fs["x-per"] === per);
 
 /**
  * Cylinder list from a firing order ("1-3-4-2") and intervals (one number for all, or one per step),
@@ -82,16 +77,18 @@ export function addCylinder(spec) {
   return added;
 }
 
-function numberInput(label, path, unit, value) {
+function numberInput(label, path, fs, value) {
   const input = document.createElement("input");
+  const unit = unitOf(fs);
   input.type = "number";
   input.step = "any";
   input.inputMode = "decimal";
-  input.setAttribute("aria-label", `${label} [${UNITS[unit].label}]`);
+  input.setAttribute("aria-label", `${label} [${unit.label}]`);
+  input.title = rangeText(fs) && `allowed: ${rangeText(fs)}`;
   input.dataset.path = path;
   input.dataset.target = "spec";
-  input.dataset.unit = unit;
-  input.value = typeof value === "number" ? fmtInput(UNITS[unit].fromSI(value)) : "";
+  input.dataset.unit = "schema";
+  input.value = typeof value === "number" ? fmtInput(unit.fromSI(value)) : "";
   input.id = `f-spec-${path.replace(/[^a-z0-9]+/gi, "-")}`;
   const err = document.createElement("span");
   err.className = "err";
@@ -122,9 +119,13 @@ export function expandCrankshaft(spec) {
     const last = items.length ? items.at(-1) : fallback;
     return Array.from({ length: len }, (_, i) => (i < items.length ? items[i] : last));
   };
-  cs.stiffness_nm_per_rad = fit(cs.stiffness_nm_per_rad, n - 1, 400000);
-  cs.relative_damping_nms_per_rad = fit(cs.relative_damping_nms_per_rad, n - 1, 2);
-  cs.absolute_damping_nms_per_rad = fit(cs.absolute_damping_nms_per_rad, n, 0);
+  for (const [per, len] of [["section", n - 1], ["crank", n]]) {
+    for (const [name, fs] of crankshaftColumns(per)) {
+      const optional = isNullable(fs) || (Array.isArray(defaultOf(fs)) && !defaultOf(fs).length);
+      if (optional && !(Array.isArray(cs[name]) && cs[name].length)) continue; // an optional list stays unset until given
+      cs[name] = fit(cs[name], len, defaultOf(fs)?.[0] ?? 0);
+    }
+  }
 }
 
 /** Render both tables into `root` from the spec; `changed()` after each edit or row change. */
@@ -138,15 +139,16 @@ export function renderCylinders(root, state, changed) {
   const caption = document.createElement("caption");
   caption.textContent = `Cylinders (${spec.cylinders.length}; 1 next to the flywheel)`;
   table.append(caption);
-  table.append(headerRow(["#", ...CYL_COLUMNS.map((c) => `${c.label} [${UNITS[c.unit].label}]`), `${ABS_DAMPING.label} [${UNITS[ABS_DAMPING.unit].label}]`, ""]));
+  const perCrank = crankshaftColumns("crank").filter(([name]) => Array.isArray(spec.crankshaft[name]));
+  table.append(headerRow(["#", ...[...cylinderColumns(), ...perCrank].map(([name, fs]) => labelOf(fs, name)), ""]));
   spec.cylinders.forEach((cyl, i) => {
     const tr = document.createElement("tr");
     const th = document.createElement("th");
     th.scope = "row";
     th.textContent = String(i + 1);
     tr.append(th);
-    for (const c of CYL_COLUMNS) tr.append(numberInput(`Cylinder ${i + 1} ${c.label}`, `cylinders[${i}].${c.key}`, c.unit, cyl[c.key]));
-    tr.append(numberInput(`Cylinder ${i + 1} ${ABS_DAMPING.label}`, `crankshaft.${ABS_DAMPING.key}[${i}]`, ABS_DAMPING.unit, spec.crankshaft[ABS_DAMPING.key][i]));
+    for (const [name, fs] of cylinderColumns()) tr.append(numberInput(`Cylinder ${i + 1} ${fs.title ?? name}`, `cylinders[${i}].${name}`, fs, cyl[name]));
+    for (const [name, fs] of perCrank) tr.append(numberInput(`Cylinder ${i + 1} ${fs.title ?? name}`, `crankshaft.${name}[${i}]`, fs, spec.crankshaft[name][i]));
     const cell = document.createElement("td");
     const remove = document.createElement("button");
     remove.type = "button";
@@ -157,9 +159,8 @@ export function renderCylinders(root, state, changed) {
     remove.disabled = spec.cylinders.length <= 1;
     remove.addEventListener("click", () => {
       spec.cylinders.splice(i, 1);
-      spec.crankshaft.absolute_damping_nms_per_rad.splice(i, 1);
-      spec.crankshaft.stiffness_nm_per_rad.splice(Math.max(0, i - 1), 1);
-      spec.crankshaft.relative_damping_nms_per_rad.splice(Math.max(0, i - 1), 1);
+      for (const [name] of crankshaftColumns("crank")) spec.crankshaft[name]?.splice(i, 1);
+      for (const [name] of crankshaftColumns("section")) spec.crankshaft[name]?.splice(Math.max(0, i - 1), 1);
       renderCylinders(root, state, changed);
       changed("cylinders");
     });
@@ -188,14 +189,15 @@ export function renderCylinders(root, state, changed) {
     const cap = document.createElement("caption");
     cap.textContent = "Crankshaft sections";
     sections.append(cap);
-    sections.append(headerRow(["Section", ...SECTION_COLUMNS.map((c) => `${c.label} [${UNITS[c.unit].label}]`)]));
+    const perSection = crankshaftColumns("section").filter(([name]) => Array.isArray(spec.crankshaft[name]));
+    sections.append(headerRow(["Section", ...perSection.map(([name, fs]) => labelOf(fs, name))]));
     for (let j = 0; j < spec.cylinders.length - 1; j++) {
       const tr = document.createElement("tr");
       const th = document.createElement("th");
       th.scope = "row";
       th.textContent = `${j + 1}–${j + 2}`;
       tr.append(th);
-      for (const c of SECTION_COLUMNS) tr.append(numberInput(`Section ${j + 1} ${c.label}`, `crankshaft.${c.key}[${j}]`, c.unit, spec.crankshaft[c.key][j]));
+      for (const [name, fs] of perSection) tr.append(numberInput(`Section ${j + 1} ${fs.title ?? name}`, `crankshaft.${name}[${j}]`, fs, spec.crankshaft[name][j]));
       sections.append(tr);
     }
     root.append(sections);
@@ -243,7 +245,8 @@ export function bindCylinderInputs(root, state, changed) {
     if (!input.dataset.unit) return;
     const raw = input.value.trim();
     const value = Number(raw);
-    setPath(state.spec, input.dataset.path, raw === "" || !Number.isFinite(value) ? null : UNITS[input.dataset.unit].toSI(value));
+    const unit = unitOf(fieldAt(input.dataset.path));
+    setPath(state.spec, input.dataset.path, raw === "" || !Number.isFinite(value) ? null : unit.toSI(value));
     changed(input.dataset.path);
   });
 }

@@ -1,175 +1,467 @@
-// The scalar fields of the set-up panel: build them, fill them from the description (SI), write user
-// input back (engineering units -> SI), and show the API's field errors next to the field they name.
+// The set-up form and the model options, rendered from the server's schemas (schema.js): a group per
+// object of the description, a row per field with the label, unit, range and default the server
+// defines; lists of objects as tables with add/remove. Values are shown in engineering units and
+// written back in SI. The API's field errors are shown next to the field they name.
 
-import { UNITS, fmtInput } from "./units.js";
+import { fmtInput } from "./units.js";
 import { getPath, setPath, deletePath, normalisePath } from "./paths.js";
-
-// target "spec" fields go into the description, "options" into the model options of a run.
-export const GROUPS = [
-  { id: "operation", title: "Operation", fields: [
-    { path: "name", label: "Name", type: "text" },
-    { path: "cycle", label: "Working cycle", type: "select", choices: [["four_stroke", "four-stroke"], ["two_stroke", "two-stroke"]] },
-    { path: "speed_rpm", label: "Speed n", unit: "rpm" },
-  ] },
-  { id: "geometry", title: "Geometry", fields: [
-    { path: "geometry.crank_radius_m", label: "Crank radius r", unit: "mm" },
-    { path: "geometry.rod_length_m", label: "Rod length l", unit: "mm" },
-    { path: "geometry.bore_m", label: "Bore d", unit: "mm" },
-    { path: "geometry.pin_offset_m", label: "Pin offset e", unit: "mm" },
-  ] },
-  { id: "masses", title: "Masses", fields: [
-    { path: "masses.piston_kg", label: "Piston mass m", unit: "kg" },
-    { path: "masses.rod_kg", label: "Rod mass", unit: "kg" },
-    { path: "masses.rod_inertia_kgm2", label: "Rod inertia", unit: "kgm2" },
-    { path: "masses.rod_cg_from_big_end_m", label: "Rod CG from big end", unit: "mm" },
-    { path: "masses.crank_inertia_kgm2", label: "Crank inertia J_C", unit: "kgm2" },
-    { path: "masses.crank_rotating_kg", label: "Crank rotating mass", unit: "kg" },
-  ] },
-  { id: "flywheel", title: "Flywheel and load", fields: [
-    { path: "flywheel.inertia_kgm2", label: "Flywheel inertia J_F", unit: "kgm2" },
-    { path: "flywheel.stiffness_nm_per_rad", label: "Flywheel shaft stiffness (blank: lumped)", unit: "knm_rad", optional: true },
-    { path: "load.kind", label: "Load kind", type: "select", choices: [["mean_gas", "mean gas moment"], ["constant", "constant moment"], ["damping", "speed-proportional (damping)"], ["none", "none"]] },
-    { path: "load.moment_nm", label: "Load moment", unit: "nm", showIf: (s) => s.load?.kind === "constant" },
-    { path: "load.coefficient_nms_per_rad", label: "Load coefficient", unit: "nms_rad", showIf: (s) => s.load?.kind === "damping" },
-  ] },
-  { id: "gas", title: "Gas pressure", fields: [
-    { path: "gas.kind", label: "Gas pressure source", type: "select", choices: [["default", "default curve"], ["none", "none"], ["table", "uploaded tables"]] },
-    { path: "gas.harmonics", label: "Fourier harmonics", unit: "count", integer: true },
-    { path: "gas.crankcase_pressure_pa", label: "Crankcase pressure", unit: "bar" },
-  ] },
-  { id: "solver", title: "Solver settings", target: "options", fields: [
-    { path: "steps_per_rev", label: "Steps per revolution", unit: "count", integer: true },
-    { path: "settle_cycles", label: "Settle cycles", unit: "count", integer: true },
-    { path: "cycles", label: "Kept cycles", unit: "count", integer: true },
-    { path: "rho_inf", label: "Numerical damping rho_inf", unit: "count" },
-    { path: "frahme", label: "Frahme inertia (frequency)", type: "select", boolean: true, choices: [["true", "on"], ["false", "off"]] },
-    { path: "static_moments", label: "Static moments (frequency)", type: "select", choices: [["include", "include"], ["exclude", "exclude (V-Engine)"]] },
-    { path: "speed_from_rpm", label: "Sweep / run-up from", unit: "rpm" },
-    { path: "speed_to_rpm", label: "Sweep / run-up to", unit: "rpm" },
-    { path: "speed_step_rpm", label: "Sweep step", unit: "rpm" },
-    { path: "rate_rpm_per_s", label: "Run-up rate (MBS run-up)", unit: "rpm_s" },
-  ] },
-];
-
-export const DEFAULT_OPTIONS = {
-  steps_per_rev: 400, settle_cycles: 2, cycles: 1, rho_inf: 0.9,
-  frahme: true, static_moments: "include", speed_from_rpm: 1000, speed_to_rpm: 7000, speed_step_rpm: 10, rate_rpm_per_s: 2000,
-};
+import {
+  acceptsAuto, applies, defaultObject, defaultOf, descriptionSchema, isNullable, kindOf, labelOf,
+  objectFields, rangeText, resolve, unitOf, valueBranch,
+} from "./schema.js";
 
 const idFor = (target, path) => `f-${target}-${path.replace(/[^a-z0-9]+/gi, "-")}`;
+const TOP_GROUP = { id: "operation", title: "Operation" }; // The description's top-level scalar fields.
 
-function fieldElement(def, target) {
-  const id = idFor(target, def.path);
-  const row = document.createElement("div");
-  row.className = "field";
-  row.dataset.field = def.path;
-  const label = document.createElement("label");
-  label.htmlFor = id;
-  const unit = def.unit && def.unit !== "count" ? ` [${UNITS[def.unit].label}]` : "";
-  label.textContent = def.label + unit;
+/** An input for one leaf field; `read()` gives the SI value (or `undefined` to delete). */
+function leafInput(fs, kind) {
   let input;
-  if (def.type === "select") {
+  const v = valueBranch(fs);
+  if (kind === "choice" || kind === "boolean") {
     input = document.createElement("select");
-    for (const [value, text] of def.choices) input.add(new Option(text, value));
+    if (isNullable(fs)) input.add(new Option("—", ""));
+    const values = kind === "boolean" ? [true, false] : v.enum;
+    for (const value of values) input.add(new Option(kind === "boolean" ? (value ? "on" : "off") : String(value).replace(/_/g, " "), String(value)));
   } else {
     input = document.createElement("input");
-    input.type = def.type === "text" ? "text" : "number";
-    if (input.type === "number") input.step = "any";
-    input.inputMode = def.integer ? "numeric" : "decimal";
+    const numeric = kind === "number" || kind === "integer";
+    input.type = numeric && !acceptsAuto(fs) ? "number" : "text";
+    if (input.type === "number") {
+      input.step = kind === "integer" ? "1" : "any";
+      const unit = unitOf(fs);
+      const lo = v.minimum ?? v.exclusiveMinimum;
+      const hi = v.maximum ?? v.exclusiveMaximum;
+      if (lo !== undefined && v.minimum !== undefined) input.min = String(unit.fromSI(lo));
+      if (hi !== undefined && v.maximum !== undefined) input.max = String(unit.fromSI(hi));
+    }
+    if (kind === "numbers") input.placeholder = "one value, or a list: 1, 2, 3";
+    if (acceptsAuto(fs)) input.placeholder = "auto or a number";
+    input.inputMode = kind === "integer" ? "numeric" : numeric || kind === "numbers" ? "decimal" : "text";
   }
+  const range = rangeText(fs);
+  input.title = [fs.description, range && `allowed: ${range}`].filter(Boolean).join(" — ");
+  return input;
+}
+
+function toSI(fs, kind, raw) {
+  const unit = unitOf(fs);
+  if (kind === "text") return raw;
+  if (kind === "choice") return raw === "" && isNullable(fs) ? undefined : raw;
+  if (kind === "boolean") return raw === "" ? undefined : raw === "true";
+  const text = raw.trim();
+  if (text === "") return isNullable(fs) ? undefined : null; // null: the API names the field
+  if (acceptsAuto(fs) && text === "auto") return "auto";
+  if (kind === "numbers") {
+    const parts = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+    const si = parts.map((x) => (Number.isFinite(x) ? unit.toSI(x) : null));
+    return si.length === 1 ? si[0] : si;
+  }
+  const x = Number(text);
+  return Number.isFinite(x) ? unit.toSI(x) : null; // an unparsable number goes to the API as null
+}
+
+function display(fs, kind, value) {
+  const unit = unitOf(fs);
+  if (value === undefined || value === null) return kind === "choice" && !isNullable(fs) ? String(valueBranch(fs).enum[0]) : "";
+  if (kind === "choice" || kind === "boolean" || kind === "text") return String(value);
+  if (value === "auto") return "auto";
+  if (Array.isArray(value)) return value.map((x) => (typeof x === "number" ? fmtInput(unit.fromSI(x)) : "")).join(", ");
+  return typeof value === "number" ? fmtInput(unit.fromSI(value)) : "";
+}
+
+function row(fs, name, path, target) {
+  const kind = kindOf(fs);
+  const id = idFor(target, path);
+  const el = document.createElement("div");
+  el.className = "field";
+  el.dataset.field = path;
+  const label = document.createElement("label");
+  label.htmlFor = id;
+  label.textContent = labelOf(fs, name);
+  const input = leafInput(fs, kind);
   input.id = id;
-  input.dataset.path = def.path;
+  input.dataset.path = path;
   input.dataset.target = target;
   const err = document.createElement("span");
   err.className = "err";
   err.id = `${id}-err`;
   err.setAttribute("aria-live", "polite");
   input.setAttribute("aria-describedby", err.id);
-  row.append(label, input, err);
-  return row;
+  el.append(label, input, err);
+  return { el, input, kind };
 }
 
-/** Build the groups into `root`; `onEdit.state()` gives `{spec, options}`, `onEdit.changed(path)` is told of edits. */
-export function buildForm(root, onEdit) {
-  const byPath = new Map();
-  for (const group of GROUPS) {
-    const target = group.target ?? "spec";
-    const fs = document.createElement("fieldset");
-    fs.id = `group-${group.id}`;
-    const legend = document.createElement("legend");
-    legend.textContent = group.title;
-    fs.append(legend);
-    const grid = document.createElement("div");
-    grid.className = "fields";
-    for (const def of group.fields) {
-      const row = fieldElement(def, target);
-      grid.append(row);
-      byPath.set(`${target}:${def.path}`, { def, row, input: row.querySelector("input,select") });
+/**
+ * The editable form of one object schema into `container`: leaf rows, nested objects as sub-groups
+ * (nullable ones behind a checkbox), lists of objects as tables. `base` is the JSON path of the
+ * object, `entries` collects `{fs, kind, path, input, el, holderPath}` for filling.
+ */
+function renderObject(container, obj, base, target, entries, skip) {
+  const grid = document.createElement("div");
+  grid.className = "fields";
+  container.append(grid);
+  for (const [name, fs] of objectFields(obj)) {
+    const path = base ? `${base}.${name}` : name;
+    if (skip.has(path)) continue;
+    const kind = kindOf(fs);
+    if (kind === "object") {
+      container.append(subGroup(fs, name, path, target, entries, skip, base));
+    } else if (kind === "list") {
+      container.append(listEditor(fs, name, path, target, entries, base));
+    } else if (kind !== "json") {
+      const r = row(fs, name, path, target);
+      grid.append(r.el);
+      entries.push({ fs, kind: r.kind, path, input: r.input, el: r.el, holderPath: base });
     }
-    fs.append(grid);
-    root.append(fs);
   }
+}
+
+function subGroup(fs, name, path, target, entries, skip, holderPath = "") {
+  const fsEl = document.createElement("fieldset");
+  entries.push({ group: fsEl, fs, holderPath });
+  fsEl.className = "sub-group";
+  fsEl.id = `group-${path.replace(/[^a-z0-9]+/gi, "-")}`;
+  const legend = document.createElement("legend");
+  legend.textContent = fs.title || name;
+  fsEl.append(legend);
+  const body = document.createElement("div");
+  if (isNullable(fs)) {
+    const toggle = document.createElement("input");
+    toggle.type = "checkbox";
+    toggle.id = `${idFor(target, path)}-on`;
+    toggle.dataset.toggle = path;
+    toggle.dataset.target = target;
+    const label = document.createElement("label");
+    label.htmlFor = toggle.id;
+    label.textContent = ` use ${(fs.title || name).toLowerCase()}`;
+    legend.append(" ", toggle, label);
+    entries.push({ toggle, path, fs, body });
+  }
+  fsEl.append(body);
+  renderObject(body, resolve(valueBranch(fs)), path, target, entries, skip);
+  return fsEl;
+}
+
+function listEditor(fs, name, path, target, entries, holderPath = "", caption = true) {
+  const wrap = document.createElement("div");
+  wrap.className = "list-editor";
+  wrap.dataset.list = path;
+  entries.push({ group: wrap, fs, holderPath });
+  const table = document.createElement("table");
+  table.className = "grid-table";
+  if (caption) {
+    const cap = document.createElement("caption");
+    cap.textContent = fs.title || name;
+    table.append(cap);
+  }
+  const add = document.createElement("button");
+  add.type = "button";
+  add.textContent = `Add ${(fs.title || name).toLowerCase().replace(/s$/, "")}`;
+  add.dataset.addTo = path;
+  add.dataset.target = target;
+  wrap.append(table, add);
+  entries.push({ list: path, fs, table });
+  return wrap;
+}
+
+/** Rebuild a list table from the state: a column per item field, a row per item, a remove button. */
+function fillList(entry, obj, target) {
+  const item = resolve(entry.fs.items);
+  const columns = objectFields(item).filter(([, fs]) => !["object", "list", "json"].includes(kindOf(fs)));
+  const values = getPath(obj, entry.list) ?? [];
+  const table = entry.table;
+  const active = document.activeElement;
+  if (table.contains(active) && table.rows.length - 1 === values.length) return; // typing: keep the inputs
+  [...table.querySelectorAll("tr")].forEach((tr) => tr.remove());
+  const head = document.createElement("tr");
+  for (const [name, fs] of columns) {
+    const th = document.createElement("th");
+    th.scope = "col";
+    th.textContent = labelOf(fs, name);
+    th.title = rangeText(fs);
+    head.append(th);
+  }
+  head.append(document.createElement("th"));
+  table.append(head);
+  values.forEach((value, i) => {
+    const tr = document.createElement("tr");
+    for (const [name, fs] of columns) {
+      const path = `${entry.list}[${i}].${name}`;
+      const kind = kindOf(fs);
+      const input = leafInput(fs, kind);
+      input.id = idFor(target, path);
+      input.dataset.path = path;
+      input.dataset.target = target;
+      input.dataset.kind = kind;
+      input.setAttribute("aria-label", `${labelOf(fs, name)} of row ${i + 1}`);
+      input.value = display(fs, kind, value?.[name]);
+      const err = document.createElement("span");
+      err.className = "err";
+      err.id = `${input.id}-err`;
+      input.setAttribute("aria-describedby", err.id);
+      const td = document.createElement("td");
+      td.append(input, err);
+      tr.append(td);
+    }
+    const td = document.createElement("td");
+    const remove = document.createElement("button");
+    remove.type = "button";
+    remove.textContent = "Remove";
+    remove.dataset.removeFrom = entry.list;
+    remove.dataset.index = String(i);
+    remove.dataset.target = target;
+    td.append(remove);
+    tr.append(td);
+    table.append(tr);
+  });
+}
+
+function listItemSchema(path) {
+  const listPath = path.replace(/\[\d+\]\.[^.]+$/, "");
+  const name = path.split(".").pop();
+  let node = descriptionSchema();
+  for (const key of listPath.replace(/\[\d+\]/g, "").split(".")) node = resolve(node)?.properties?.[key];
+  return resolve(node.items).properties[name];
+}
+
+/** A valid value of a numeric schema: 0 when allowed, else the nearest bound (nudged inside an open one). */
+function sampleValue(v) {
+  const lo = v.minimum ?? v.exclusiveMinimum;
+  const hi = v.maximum ?? v.exclusiveMaximum;
+  const inside = (x) => (lo === undefined || (v.minimum !== undefined ? x >= lo : x > lo))
+    && (hi === undefined || (v.maximum !== undefined ? x <= hi : x < hi));
+  if (inside(0)) return 0;
+  if (lo !== undefined && inside(lo)) return lo;
+  if (lo !== undefined) return lo + Math.max(Math.abs(lo) * 1e-3, 1e-3);
+  return hi;
+}
+
+/** Keep only the fields whose `x-only-when` holds; give a field that starts to apply a valid value. */
+function fixConditional(holder, holderSchema) {
+  if (!holder || typeof holder !== "object") return;
+  for (const [name, fs] of objectFields(holderSchema)) {
+    if (!fs["x-only-when"]) continue;
+    if (!applies(fs, holder)) delete holder[name];
+    else if (holder[name] === undefined || holder[name] === null) holder[name] = sampleValue(valueBranch(fs));
+  }
+}
+
+/**
+ * Build the description form into `root`. `hooks.state()` gives `{spec}`, `hooks.changed(path)` is told
+ * of edits; `skip` lists paths drawn by their own editors (cylinders, crankshaft, gas tables).
+ */
+export function buildForm(root, hooks, skip = new Set()) {
+  const schema = descriptionSchema();
+  const entries = [];
+  const top = document.createElement("fieldset");
+  top.id = `group-${TOP_GROUP.id}`;
+  const legend = document.createElement("legend");
+  legend.textContent = TOP_GROUP.title;
+  top.append(legend);
+  root.append(top);
+  const grid = document.createElement("div");
+  grid.className = "fields";
+  top.append(grid);
+  for (const [name, fs] of objectFields(schema)) {
+    if (skip.has(name)) continue;
+    const kind = kindOf(fs);
+    if (kind === "object") {
+      const group = subGroup(fs, name, name, "spec", entries, skip);
+      group.className = "";
+      group.id = `group-${name}`;
+      root.append(group);
+    } else if (kind === "list") {
+      const group = document.createElement("fieldset");
+      group.id = `group-${name}`;
+      const lg = document.createElement("legend");
+      lg.textContent = fs.title || name;
+      group.append(lg, listEditor(fs, name, name, "spec", entries, "", false));
+      root.append(group);
+    } else if (kind !== "json") {
+      const r = row(fs, name, name, "spec");
+      grid.append(r.el);
+      entries.push({ fs, kind: r.kind, path: name, input: r.input, el: r.el, holderPath: "" });
+    }
+  }
+  bindEdits(root, entries, "spec", () => hooks.state().spec, (path) => hooks.changed(path), schema);
+  return { fill: (state) => fillEntries(entries, state.spec, "spec") };
+}
+
+function holderSchemaOf(path, schema) {
+  let node = schema;
+  for (const key of path.replace(/\[\d+\]/g, ".[]").split(".").filter(Boolean).slice(0, -1)) {
+    node = resolve(valueBranch(node) ?? node, schema);
+    node = key === "[]" ? node.items : node.properties?.[key];
+  }
+  return resolve(valueBranch(node) ?? node, schema);
+}
+
+function bindEdits(root, entries, target, objOf, changed, schema) {
+  const byPath = new Map(entries.filter((e) => e.input).map((e) => [e.path, e]));
   root.addEventListener("input", (event) => {
     const input = event.target;
-    const entry = byPath.get(`${input.dataset.target}:${input.dataset.path}`);
-    if (!entry) return;
-    const { def } = entry;
-    const state = onEdit.state();
-    const obj = input.dataset.target === "options" ? state.options : state.spec;
-    const raw = input.value.trim();
-    if (def.type === "text" || def.type === "select") {
-      setPath(obj, def.path, def.boolean ? input.value === "true" : input.value);
-      if (def.path === "load.kind") fixLoad(state.spec);
-      if (def.path === "gas.kind" && input.value !== "table") setPath(state.spec, "gas.tables", []);
-    } else if (raw === "" && def.optional) {
-      deletePath(obj, def.path);
-    } else {
-      const value = Number(raw);
-      // An unparsable number goes to the API as null, which names the field in its error.
-      setPath(obj, def.path, raw === "" || !Number.isFinite(value) ? null : UNITS[def.unit].toSI(value));
+    if (!input.dataset?.path || input.dataset.target !== target) return;
+    const obj = objOf();
+    const path = input.dataset.path;
+    const entry = byPath.get(path);
+    const fs = entry?.fs ?? (input.dataset.kind ? listItemSchema(path) : undefined);
+    if (!fs) return;
+    const kind = entry?.kind ?? input.dataset.kind;
+    const value = toSI(fs, kind, input.value);
+    if (value === undefined) deletePath(obj, path);
+    else setPath(obj, path, value);
+    if (kind === "choice") {
+      const holderPath = path.includes(".") ? path.slice(0, path.lastIndexOf(".")) : "";
+      fixConditional(holderPath ? getPath(obj, holderPath) : obj, holderSchemaOf(path, schema));
     }
-    onEdit.changed(def.path);
+    changed(path);
   });
+  root.addEventListener("change", (event) => {
+    const el = event.target;
+    if (!el.dataset?.toggle || el.dataset.target !== target) return;
+    const obj = objOf();
+    const entry = entries.find((e) => e.toggle === el);
+    if (el.checked) setPath(obj, entry.path, defaultObject(valueBranch(entry.fs)));
+    else deletePath(obj, entry.path);
+    changed(entry.path);
+  });
+  root.addEventListener("click", (event) => {
+    const el = event.target;
+    if (el.dataset?.target !== target) return;
+    const obj = objOf();
+    if (el.dataset?.addTo) {
+      const entry = entries.find((e) => e.list === el.dataset.addTo);
+      const list = getPath(obj, entry.list) ?? [];
+      list.push(defaultObject(entry.fs.items));
+      setPath(obj, entry.list, list);
+      changed(entry.list);
+    } else if (el.dataset?.removeFrom) {
+      const list = getPath(obj, el.dataset.removeFrom) ?? [];
+      list.splice(Number(el.dataset.index), 1);
+      if (list.length) setPath(obj, el.dataset.removeFrom, list);
+      else deletePath(obj, el.dataset.removeFrom);
+      changed(el.dataset.removeFrom);
+    }
+  });
+}
+
+function fillEntries(entries, obj, target) {
+  for (const entry of entries) {
+    if (entry.group) {
+      entry.group.hidden = !applies(entry.fs, entry.holderPath ? getPath(obj, entry.holderPath) : obj);
+    } else if (entry.toggle) {
+      const present = getPath(obj, entry.path) !== undefined && getPath(obj, entry.path) !== null;
+      entry.toggle.checked = present;
+      entry.body.hidden = !present;
+    } else if (entry.list) {
+      fillList(entry, obj, target);
+    } else {
+      const value = getPath(obj, entry.path);
+      if (document.activeElement !== entry.input) entry.input.value = display(entry.fs, entry.kind, value === undefined ? defaultOf(entry.fs) : value);
+      const holder = entry.holderPath ? getPath(obj, entry.holderPath) : obj;
+      entry.el.hidden = !applies(entry.fs, holder);
+    }
+  }
+}
+
+/**
+ * The model options panel: a selector of the model and that model's option fields from its schema
+ * (`models`: `[{name, description, options, options_schema}]` from GET /api/models). Only options the
+ * user set are kept in `hooks.state().options[model]`; the others show the server's default.
+ */
+export function buildOptions(root, models, hooks) {
+  const fsEl = document.createElement("fieldset");
+  fsEl.id = "group-solver";
+  const legend = document.createElement("legend");
+  legend.textContent = "Model options";
+  const pick = document.createElement("select");
+  pick.id = "options-model";
+  for (const m of models) {
+    const o = new Option(m.name, m.name);
+    o.title = m.description ?? "";
+    pick.add(o);
+  }
+  const body = document.createElement("div");
+  const pickLabel = document.createElement("label");
+  pickLabel.htmlFor = pick.id;
+  pickLabel.textContent = "Options of ";
+  pickLabel.className = "inline-label";
+  fsEl.append(legend, pickLabel, pick, body);
+  root.append(fsEl);
+  let entries = [];
+  const render = () => {
+    const model = models.find((m) => m.name === pick.value);
+    body.replaceChildren();
+    entries = [];
+    if (!model) return;
+    const grid = document.createElement("div");
+    grid.className = "fields";
+    body.append(grid);
+    for (const [name, fs] of Object.entries(model.options_schema?.properties ?? {})) {
+      const kind = kindOf(fs, model.options_schema);
+      if (["object", "list", "json"].includes(kind)) continue; // sweep grids: API and CLI only
+      const r = row(fs, name, name, "options");
+      r.input.dataset.model = model.name;
+      grid.append(r.el);
+      entries.push({ fs, kind: r.kind, path: name, input: r.input, el: r.el, holderPath: "" });
+    }
+    fill();
+  };
+  const fill = () => {
+    const state = hooks.state();
+    const set = state.options[pick.value] ?? {};
+    const model = models.find((m) => m.name === pick.value);
+    for (const e of entries) {
+      if (document.activeElement === e.input) continue;
+      const value = e.path in set ? set[e.path] : model.options[e.path];
+      e.input.value = display(e.fs, e.kind, value);
+    }
+  };
+  pick.addEventListener("change", () => {
+    render();
+    hooks.changed(pick.value);
+  });
+  body.addEventListener("input", (event) => {
+    const input = event.target;
+    const entry = entries.find((e) => e.input === input);
+    if (!entry) return;
+    const state = hooks.state();
+    const set = (state.options[pick.value] ??= {});
+    const value = toSI(entry.fs, entry.kind, input.value);
+    if (value === undefined) delete set[entry.path];
+    else set[entry.path] = value;
+    hooks.changed(pick.value);
+  });
+  render();
   return {
-    /** Fill every field from the state (SI -> engineering units) and show/hide conditional ones. */
-    fill(state) {
-      for (const { def, row, input } of byPath.values()) {
-        const obj = input.dataset.target === "options" ? state.options : state.spec;
-        const value = getPath(obj, def.path);
-        if (document.activeElement !== input) {
-          if (def.type === "text" || def.type === "select") input.value = value === undefined || value === null ? (def.choices?.[0]?.[0] ?? "") : String(value);
-          else input.value = typeof value === "number" ? fmtInput(UNITS[def.unit].fromSI(value)) : "";
-        }
-        row.hidden = def.showIf ? !def.showIf(state.spec) : false;
+    fill,
+    get model() { return pick.value; },
+    show(model) {
+      if (models.some((m) => m.name === model) && pick.value !== model) {
+        pick.value = model;
+        render();
       }
     },
   };
 }
 
-/** `load` holds only the value of its kind (the API rejects the others). */
-function fixLoad(spec) {
-  const load = spec.load ?? (spec.load = { kind: "mean_gas" });
-  if (load.kind !== "constant") delete load.moment_nm;
-  else if (load.moment_nm === undefined) load.moment_nm = 0;
-  if (load.kind !== "damping") delete load.coefficient_nms_per_rad;
-  else if (load.coefficient_nms_per_rad === undefined) load.coefficient_nms_per_rad = 0.1;
-}
-
 /**
  * Show field errors `[{path, message}]` next to the input whose data-path is that path (or the closest
- * one: an input whose path starts with it, or the longest input path it starts with). Returns the
- * errors no input claimed, for the general message area.
+ * one: an input whose path starts with it, or the longest input path it starts with). Options errors
+ * (`options.<key>`) go to the options panel. Returns the errors no input claimed.
  */
-export function showFieldErrors(errors) {
-  for (const input of document.querySelectorAll("[data-path][aria-invalid='true']")) {
+export function showFieldErrors(errors, target = "spec") {
+  for (const input of document.querySelectorAll(`[data-path][data-target='${target}'][aria-invalid='true']`)) {
     input.removeAttribute("aria-invalid");
   }
-  for (const span of document.querySelectorAll(".err")) span.textContent = "";
+  for (const input of document.querySelectorAll(`[data-path][data-target='${target}']`)) {
+    const span = document.getElementById(input.getAttribute("aria-describedby"));
+    if (span) span.textContent = "";
+  }
   const unclaimed = [];
   for (const error of errors) {
     let path = normalisePath(error.path);
-    const target = path.startsWith("options.") ? "options" : "spec";
-    if (target === "options") path = path.slice("options.".length);
+    if (target === "options") path = path.replace(/^options\.?/, "");
     const inputs = [...document.querySelectorAll(`[data-path][data-target='${target}']`)];
     const input = inputs.find((el) => el.dataset.path === path)
       ?? inputs.find((el) => el.dataset.path.startsWith(`${path}[`) || el.dataset.path.startsWith(`${path}.`))

@@ -1,7 +1,8 @@
 // The design page: wires the set-up form, live validation, runs, plots and sharing together.
 
 import * as api from "./api.js";
-import { buildForm, showFieldErrors, DEFAULT_OPTIONS } from "./form.js";
+import { buildForm, buildOptions, showFieldErrors } from "./form.js";
+import { defaultObject, setDescriptionSchema } from "./schema.js";
 import { renderCylinders, bindCylinderInputs, expandCrankshaft } from "./cylinders.js";
 import { renderGasTables } from "./gas.js";
 import { drawResults, drawGasPreview, downloadPng, MODEL_STYLE } from "./plots.js";
@@ -15,18 +16,16 @@ const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is 
 const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas preview job.
 const CUSTOM = "custom"; // Preset selector value once the set-up is edited (or opened from a file).
 
-// Options each model takes from the solver settings (a model that rejects one gets it dropped).
-const MODEL_OPTIONS = {
-  mbs: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf"],
-  frequency: ["frahme", "static_moments"],
-  "mbs-runup": ["speed_from_rpm", "speed_to_rpm", "rate_rpm_per_s", "rho_inf"],
-  compare: ["steps_per_rev", "settle_cycles", "cycles", "rho_inf", "frahme", "static_moments"],
-  "frequency-sweep": ["speed_from_rpm", "speed_to_rpm", "speed_step_rpm", "frahme", "static_moments"],
-};
+// Paths of the description drawn by their own editors (cylinders.js, gas.js), not by the generic form.
+const OWN_EDITORS = new Set(["cylinders", "crankshaft", "gas.tables"]);
 
 const $ = (sel) => document.querySelector(sel);
-const state = { spec: null, options: { ...DEFAULT_OPTIONS }, valid: false, lastPreviewKey: "", modelOptions: {} };
+// options: {model: {option: value}} holds only what the user set; models: GET /api/models.
+const state = { spec: null, options: {}, valid: false, lastPreviewKey: "", models: [], optionErrors: {} };
 let form;
+let optionsForm;
+let optionsTimer = 0;
+let optionsSeq = 0;
 let runs;
 let validateSeq = 0;
 let validateTimer = 0;
@@ -37,9 +36,10 @@ const cycleDeg = () => (state.spec?.cycle === "two_stroke" ? 360 : 720);
 function setSpec(spec, options) {
   state.spec = structuredClone(spec);
   state.spec.cylinders ??= [];
-  state.spec.gas ??= { kind: "default", harmonics: 50, crankcase_pressure_pa: 1e5 };
+  state.spec.gas ??= defaultObject("Gas");
   state.spec.gas.tables ??= [];
-  if (options) state.options = { ...DEFAULT_OPTIONS, ...options };
+  if (options) state.options = perModelOptions(options);
+  optionsForm?.fill();
   expandCrankshaft(state.spec);
   renderCylinders($("#cylinders"), state, changed);
   renderGasTables($("#gas-tables"), state, changed);
@@ -57,6 +57,42 @@ function changed(path = "") {
   if (path.startsWith("cylinders")) updateSectionSelects();
   scheduleValidate();
   persist();
+}
+
+/**
+ * Options as `{model: {key: value}}`. An older flat `{key: value}` (links made before per-model options)
+ * goes to every model whose schema has the key, and nowhere else.
+ */
+function perModelOptions(options) {
+  const values = Object.values(options ?? {});
+  if (values.every((v) => v && typeof v === "object" && !Array.isArray(v))) return structuredClone(options ?? {});
+  const out = {};
+  for (const m of state.models) {
+    const known = Object.entries(options).filter(([k]) => k in (m.options_schema?.properties ?? {}));
+    if (known.length) out[m.name] = Object.fromEntries(known);
+  }
+  return out;
+}
+
+/** Live check of the options of `model` (POST /api/models/{model}/validate); errors shown at their field. */
+function optionsChanged(model) {
+  clearTimeout(optionsTimer);
+  persist();
+  optionsTimer = setTimeout(() => validateOptions(model), VALIDATE_DEBOUNCE_MS);
+}
+
+async function validateOptions(model) {
+  const seq = ++optionsSeq;
+  let fields = [];
+  try {
+    await api.validateOptions(model, state.options[model] ?? {});
+  } catch (err) {
+    fields = err.status === 422 ? err.fields : [{ path: "options", message: err.message }];
+  }
+  if (seq !== optionsSeq) return fields;
+  state.optionErrors[model] = fields;
+  if (optionsForm?.model === model) showFieldErrors(fields, "options");
+  return fields;
 }
 
 /** Once the set-up differs from the loaded preset the selector says "custom" and the preset's name "modified". */
@@ -154,7 +190,9 @@ function updateSectionSelects() {
 
 function redraw() {
   const visible = runs.visible();
-  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: state.options,
+  const sweep = state.models.find((m) => m.name === "frequency-sweep");
+  const sweepOptions = { ...(sweep?.options ?? {}), ...(state.options["frequency-sweep"] ?? {}) };
+  drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: sweepOptions,
     cycleDeg: cycleDeg(), legendEl: $("#angle-legend"), difference: $("#difference-view").checked });
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
@@ -170,30 +208,36 @@ function onProgress(run) {
   $("#cancel").disabled = active.length === 0;
 }
 
-/** The solver settings a model takes; only keys the server lists for it, when it lists them. */
+/** The options the user set for `model` (the server fills in the rest). */
 function optionsFor(model) {
-  const known = state.modelOptions[model];
-  return Object.fromEntries((MODEL_OPTIONS[model] ?? [])
-    .filter((k) => state.options[k] !== null && state.options[k] !== undefined && (!known || k in known))
-    .map((k) => [k, state.options[k]]));
+  return structuredClone(state.options[model] ?? {});
 }
 
+/** Run `model` unless a field is marked invalid: then say so and submit nothing. */
 async function startRun(model) {
+  const label = MODEL_STYLE[model]?.label ?? model;
+  clearTimeout(validateTimer);
+  await runValidate();
+  const optionErrors = await validateOptions(model);
+  if (!state.valid || optionErrors.length) {
+    if (optionErrors.length) {
+      optionsForm.show(model);
+      showFieldErrors(optionErrors, "options");
+    }
+    const count = optionErrors.length + (state.valid ? 0 : 1);
+    $("#progress-label").textContent = `${label}: not submitted — fix the marked field${count > 1 ? "s" : ""} first`;
+    $("#progress-label").dataset.state = "blocked";
+    return;
+  }
+  delete $("#progress-label").dataset.state;
   $("#cancel").disabled = false;
   $("#progress").value = 0;
-  $("#progress-label").textContent = `${MODEL_STYLE[model]?.label ?? model}: submitting`;
+  $("#progress-label").textContent = `${label}: submitting`;
   await runs.start(model, state.spec, optionsFor(model));
 }
 
-async function initModels() {
-  let names = [];
-  try {
-    const models = await api.getModels();
-    names = models.names;
-    state.modelOptions = models.options;
-  } catch (err) {
-    $("#server-status").textContent = `models unavailable: ${err.message}`;
-  }
+function initModels() {
+  const names = state.models.map((m) => m.name);
   for (const button of document.querySelectorAll("[data-model]")) {
     const ok = names.includes(button.dataset.model);
     button.disabled = !ok;
@@ -260,7 +304,15 @@ function initShare() {
 
 async function main() {
   const root = $("#setup-form");
-  form = buildForm(root, { state: () => state, changed });
+  const [schema, models] = await Promise.all([api.getSchema(), api.getModels().catch((err) => {
+    $("#server-status").textContent = `models unavailable: ${err.message}`;
+    return [];
+  })]);
+  setDescriptionSchema(schema);
+  state.models = models;
+  form = buildForm(root, { state: () => state, changed }, OWN_EDITORS);
+  optionsForm = buildOptions(root, models.filter((m) => document.querySelector(`[data-model="${m.name}"]`)),
+    { state: () => state, changed: optionsChanged });
   root.querySelector("#group-operation").after($("#group-cylinders"));
   $("#group-gas").append($("#gas-extra").content.cloneNode(true));
   bindCylinderInputs($("#cylinders"), state, changed);
@@ -276,7 +328,7 @@ async function main() {
   drawGasPreview("plot-gas", null, {});
   const fromUrl = decodeSetup(location.hash);
   const stored = fromUrl ? null : loadStoredSetup();
-  const models = initModels();
+  initModels();
   if (fromUrl || stored) {
     const setup = fromUrl ?? stored;
     setSpec(setup.spec, setup.options);
@@ -284,7 +336,6 @@ async function main() {
   } else {
     await initPresets(DEFAULT_PRESET);
   }
-  await models;
   redraw();
   document.body.dataset.ready = "true";
 }

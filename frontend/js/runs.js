@@ -7,7 +7,6 @@ import { fmt } from "./units.js";
 
 const POLL_MS = 250; // Interval between status polls of a running job.
 const DONE = new Set(["succeeded", "failed", "cancelled"]);
-const MAX_OPTION_RETRIES = 8; // Options a model rejects are dropped one by one, at most this many.
 
 /** The full tag of a run: "J_F=1 kg m² · 4000 rpm". */
 export function runTag(spec) {
@@ -65,23 +64,12 @@ export class Runs {
     const run = {
       key: `run${++this.counter}`, model, baseName: base, name: same ? `${base} (${same + 1})` : base,
       tag: same ? `${tag} (${same + 1})` : tag, repeat: same + 1, dash: this.runs.length, status: "submitting", progress: 0,
-      message: "", jobId: null, result: null, visible: true, spec: structuredClone(spec), options: { ...options }, dropped: [],
+      message: "", jobId: null, result: null, visible: true, spec: structuredClone(spec), options: { ...options },
     };
     this.runs.push(run);
     this.render();
     try {
-      let job;
-      for (let attempt = 0; ; attempt++) {
-        try {
-          job = await api.submitJob(model, run.spec, run.options);
-          break;
-        } catch (err) {
-          const bad = err.fields?.map((f) => String(f.path).replace(/^body\./, "")).find((p) => p.startsWith("options."));
-          if (err.status !== 422 || !bad || attempt >= MAX_OPTION_RETRIES) throw err;
-          delete run.options[bad.slice("options.".length).split(/[.[]/)[0]];
-          run.dropped.push(bad);
-        }
-      }
+      const job = await api.submitJob(model, run.spec, run.options); // a rejected option fails the run, never dropped
       run.jobId = job.id;
       run.status = "queued"; // even when the server reused a finished result: poll() fetches it
       this.render();
@@ -203,8 +191,7 @@ export class Runs {
 function statusText(run) {
   const pct = run.status === "running" ? ` ${Math.round(100 * (run.progress ?? 0))} %` : "";
   const msg = run.status === "failed" || run.status === "cancelled" || (run.result && run.message) ? ` — ${run.message}` : "";
-  const dropped = run.dropped?.length ? ` (ignored ${run.dropped.join(", ")})` : "";
-  return `${run.status}${pct}${msg}${dropped}`;
+  return `${run.status}${pct}${msg}`;
 }
 
 const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);

@@ -40,7 +40,8 @@ def numeric_leaves(schema: dict, root: dict, prefix: str = ""):
     schema = _resolve(schema, root)
     for name, prop in schema.get("properties", {}).items():
         path = f"{prefix}{name}"
-        target = _resolve(prop, root)
+        refs = [b for b in prop.get("anyOf", []) if "$ref" in b]  # an optional nested object
+        target = _resolve(refs[0] if refs else prop, root)
         if target.get("type") == "object" and "properties" in target:
             yield from numeric_leaves(target, root, f"{path}.")
         elif target.get("type") == "array" and "$ref" in target.get("items", {}):
@@ -78,9 +79,24 @@ def base_for(spec: dict, path: str, root: dict) -> dict:
         base["gas"] = {"kind": "table", "tables": [{
             "speed_rpm": 4000.0, "crank_deg": [10.0 * k for k in range(72)],
             "pressure_pa": [1e5 + 1e4 * math.sin(math.radians(10.0 * k)) ** 2 for k in range(72)]}]}
+    if path.startswith("gas.peaks") or path.startswith("gas.base_curve"):
+        base["gas"] = {"kind": "scaled", "peaks": [{"speed_rpm": 2000.0, "peak_pressure_pa": 1e7}], "base_curve": {
+            "crank_deg": [10.0 * k for k in range(72)],
+            "pressure_pa": [1e5 + 1e6 * math.sin(math.radians(5.0 * k)) ** 8 for k in range(72)]}}
     if path.startswith("load."):
         base["load"] = {"kind": "constant", "moment_nm": 10.0} if path == "load.moment_nm" else {
             "kind": "damping", "coefficient_nms_per_rad": 0.01}
+        if path.split(".")[1] in ("inertia_kgm2", "stiffness_nm_per_rad", "damping_nms_per_rad"):
+            base["load"].update(inertia_kgm2=1.0, stiffness_nm_per_rad=1e4)
+    if path.startswith(("free_end", "dampers")):  # drivetrain elements (issue 14)
+        base["free_end"] = [{"name": "pulley", "inertia_kgm2": 0.01, "stiffness_nm_per_rad": 1e6}]
+    if path.startswith("dampers"):
+        base["dampers"] = [{"name": "tvd", "kind": "tuned", "attached_to": "pulley", "ring_inertia_kgm2": 0.01,
+                            "stiffness_nm_per_rad": 1e4, "damping_nms_per_rad": 5.0}]
+    if path.startswith("flywheel.dual_mass"):
+        base["flywheel"] = {"inertia_kgm2": 0.5, "dual_mass": {
+            "secondary_inertia_kgm2": 0.5, "spring_stages": [{"until_deg": 10.0, "stiffness_nm_per_rad": 300.0}],
+            "stop_deg": 60.0, "stop_stiffness_nm_per_rad": 1e5}}
     return base
 
 
@@ -165,6 +181,18 @@ def test_option_defaults_are_valid_and_edges_accepted(api):
                         continue  # from < to is a cross-field rule, not a range
                     r = api.post(f"/api/models/{model['name']}/validate", json=options)
                     assert r.status_code == 200, (model["name"], options, r.text)
+
+
+def test_several_fields_out_of_range_are_all_named(api, spec):
+    body = copy.deepcopy(spec)
+    body["speed_rpm"], body["geometry"]["bore_m"], body["masses"]["piston_kg"] = 40000, 2.0, -1.0
+    fields = api.post("/api/validate", json=body).json()["fields"]
+    assert {f["path"] for f in fields} == {"speed_rpm", "geometry.bore_m", "masses.piston_kg"}
+    job = api.post("/api/jobs", json={"model": "mbs", "spec": body, "options": {"rho_inf": 2, "cycles": 0}})
+    assert {f["path"] for f in job.json()["fields"]} == {"spec.speed_rpm", "spec.geometry.bore_m",
+                                                          "spec.masses.piston_kg"}
+    options = api.post("/api/models/mbs/validate", json={"rho_inf": 2, "cycles": 0}).json()["fields"]
+    assert {f["path"] for f in options} == {"options.rho_inf", "options.cycles"}
 
 
 def test_unknown_option_is_refused_everywhere(api, spec):

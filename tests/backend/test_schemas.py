@@ -13,7 +13,7 @@ from engines.presets import preset
 
 @pytest.mark.parametrize("schema", list(MIRRORS), ids=lambda s: s.__name__)
 def test_schema_mirrors_the_dataclass(schema):
-    cls = getattr(description, MIRRORS[schema])
+    cls = MIRRORS[schema]
     assert list(schema.model_fields) == [f.name for f in fields(cls)]
     for f in fields(cls):
         model_field = schema.model_fields[f.name]

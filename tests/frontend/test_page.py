@@ -87,7 +87,7 @@ def test_design_page(page, server_url):
 
     # Kinetostatic: traces on the shaft-angle grid with the model in their names.
     available = models(page)
-    assert "kinetostatic" in available
+    assert {"kinetostatic", "analytic", "mbs", "frequency", "compare", "frequency-sweep", "mbs-runup"} <= set(available)
     run_model(page, "Kinetostatic", "kinetostatic")
     page.wait_for_function("() => (document.getElementById('plot-torque').data || []).length > 0")
     for plot in ("plot-omega", "plot-force", "plot-torque"):
@@ -96,35 +96,33 @@ def test_design_page(page, server_url):
     assert [t["name"] for t in traces(page, "plot-torque")] == ["kinetostatic · J_F=1 kg m²"]
     assert len(traces(page, "plot-piston")) == 2  # one per cylinder
 
-    # MBS beside kinetostatic (through Compare when the server has it), J_F = 1 and then J_F = 0.
-    mbs_button, mbs_model = ("Compare", "compare") if "compare" in available else ("MBS", "mbs")
-    if mbs_model in available:
-        run_model(page, mbs_button, mbs_model)
-        for plot in ("plot-omega", "plot-force", "plot-torque", "plot-section"):
-            drawn = traces(page, plot)
-            mbs = [t for t in drawn if t["name"].startswith("MBS")]
-            assert mbs and len({t["n"] for t in mbs}) == 1 and mbs[0]["n"] >= 360, (plot, [t["name"] for t in drawn])
-            if plot != "plot-section":
-                kin = [t for t in drawn if t["name"].startswith("kinetostatic")]
-                assert kin and kin[-1]["n"] in (1440, mbs[0]["n"]), (plot, [t["name"] for t in drawn])
-        if mbs_model == "compare":
-            assert any(t["name"].startswith("analytic") for t in traces(page, "plot-omega"))
-            cells = page.locator("#diff-table td.num")
-            assert cells.count() >= 4
-            assert all(re.fullmatch(r"-?[\d.]+(e[+-]?\d+)?( %)?", c) for c in cells.all_inner_texts())
-        page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_mbs.png"))
+    # MBS beside kinetostatic (through Compare), J_F = 1 and then J_F = 0.
+    mbs_button, mbs_model = "Compare", "compare"
+    run_model(page, mbs_button, mbs_model)
+    for plot in ("plot-omega", "plot-force", "plot-torque", "plot-section"):
+        drawn = traces(page, plot)
+        mbs = [t for t in drawn if t["name"].startswith("MBS")]
+        assert mbs and len({t["n"] for t in mbs}) == 1 and mbs[0]["n"] >= 360, (plot, [t["name"] for t in drawn])
+        if plot != "plot-section":
+            kin = [t for t in drawn if t["name"].startswith("kinetostatic")]
+            assert kin and kin[-1]["n"] in (1440, mbs[0]["n"]), (plot, [t["name"] for t in drawn])
+    assert any(t["name"].startswith("analytic") for t in traces(page, "plot-omega"))
+    cells = page.locator("#diff-table td.num")
+    assert cells.count() >= 4
+    assert all(re.fullmatch(r"-?[\d.]+(e[+-]?\d+)?( %)?", c) for c in cells.all_inner_texts())
+    page.screenshot(path=str(SCREENSHOT_DIR / "cranksim_page_mbs.png"))
 
-        page.get_by_label("Flywheel inertia J_F [kg m²]").fill("0")
-        page.wait_for_selector("#validation-status[data-state=valid]")
-        run_model(page, mbs_button, mbs_model)
-        omega = {t["name"]: t["y"] for t in traces(page, "plot-omega") if t["name"].startswith("MBS")}
-        big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]
-        assert len(big) == len(small) and max(abs(a - b) for a, b in zip(big, small, strict=True)) > 1.0
+    page.get_by_label("Flywheel inertia J_F [kg m²]").fill("0")
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    run_model(page, mbs_button, mbs_model)
+    omega = {t["name"]: t["y"] for t in traces(page, "plot-omega") if t["name"].startswith("MBS")}
+    big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]
+    assert len(big) == len(small) and max(abs(a - b) for a, b in zip(big, small, strict=True)) > 1.0
 
-    if "frequency-sweep" in available:
-        page.get_by_label("Sweep step [rpm]").fill("50")
-        run_model(page, "Speed sweep", "frequency-sweep")
-        assert traces(page, "plot-sweep") and traces(page, "plot-campbell") and traces(page, "plot-modes")
+    page.select_option("#options-model", "frequency-sweep")  # the options panel shows that model's options
+    page.get_by_label("Sweep step [rpm]").fill("50")
+    run_model(page, "Speed sweep", "frequency-sweep")
+    assert traces(page, "plot-sweep") and traces(page, "plot-campbell") and traces(page, "plot-modes")
 
     # Downloads: a plot as PNG, the description as JSON, a run's results as CSV (the API's ?format=csv).
     with page.expect_download() as png:
@@ -148,8 +146,9 @@ def test_design_page(page, server_url):
     other = page.context.new_page()
     other.goto(link)
     other.wait_for_selector("body[data-ready=true]")
-    expected = "0" if mbs_model in available else "1"
-    assert other.get_by_label("Flywheel inertia J_F [kg m²]").input_value() == expected
+    assert other.get_by_label("Flywheel inertia J_F [kg m²]").input_value() == "0"
+    other.select_option("#options-model", "frequency-sweep")
+    assert other.get_by_label("Sweep step [rpm]").input_value() == "50"  # the options travel with the link
     other.close()
     assert not offsite, f"the page must work offline, but it fetched {offsite[:3]}"
 
@@ -251,19 +250,52 @@ def test_long_failure_advice_is_readable_in_full(page):
 
 def test_progress_label_resets_after_a_rejected_submit(page):
     start_page(page)
-    page.get_by_label("Rod length l [mm]").fill("30")  # shorter than the crank: the server rejects the job
-    page.wait_for_selector("#validation-status[data-state=invalid]")
-    row = run_to_end(page, "Kinetostatic")
+    # Every option within its range, but together more integrator steps than the server allows: the
+    # job is rejected at submit (422 naming steps_per_rev and CRANKSIM_MAX_STEPS).
+    page.select_option("#options-model", "mbs")
+    page.get_by_label("Steps per revolution").fill("20000")
+    page.get_by_label("Settle cycles").fill("1000")
+    row = run_to_end(page, "MBS")
     assert row.get_attribute("data-status") == "failed" and "rejected" in row.inner_text()
     label = page.locator("#progress-label").inner_text()
-    assert "submitting" not in label and "failed" in label and "rod_length" in label
+    assert "submitting" not in label and "failed" in label and "steps_per_rev" in label
     assert page.locator("#cancel").is_disabled()
+
+
+def test_out_of_range_values_are_marked_and_nothing_is_submitted(page):
+    """Issue 12: two description fields and an option out of range are marked at the field with the
+    API's message (the engines' range text), and a click on Run submits nothing."""
+    start_page(page)
+    bore, speed = page.get_by_label("Bore d [mm]"), page.get_by_label("Speed n [rpm]")
+    bore.fill("2000")  # 2 m: above the 1 m limit
+    speed.fill("40000")  # above 30000 rpm
+    page.select_option("#options-model", "mbs")
+    steps = page.get_by_label("Steps per revolution")
+    steps.fill("-5")
+    page.wait_for_selector("#validation-status[data-state=invalid]")
+    message = lambda el: page.locator(f"#{el.get_attribute('aria-describedby')}")  # noqa: E731
+    page.wait_for_function("() => document.querySelector('[data-target=options][aria-invalid=true]') !== null")
+    assert message(bore).inner_text() == "must be in (0, 1] m, got 2"
+    assert message(speed).inner_text() == "must be in (0, 30000] rpm, got 40000"
+    assert message(steps).inner_text().startswith("must be an integer in [20, 20000]")
+    api = page.request.post("/api/models/mbs/validate", data={"steps_per_rev": -5}).json()
+    assert message(steps).inner_text() == api["fields"][0]["message"]  # the page shows the API's message
+    page.wait_for_timeout(800)  # past the debounce of the quiet gas-preview job of the valid start
+    jobs_before = page.request.get("/api/jobs?limit=1").json()["count"]
+    page.get_by_role("button", name="MBS", exact=True).click()
+    page.wait_for_function("() => document.getElementById('progress-label').dataset.state === 'blocked'")
+    assert "not submitted" in page.locator("#progress-label").inner_text()
+    page.get_by_role("button", name="Kinetostatic", exact=True).click()
+    page.wait_for_timeout(300)
+    assert page.request.get("/api/jobs?limit=1").json()["count"] == jobs_before
+    assert page.locator("#run-list li[data-status]").count() == 0
 
 
 @pytest.mark.parametrize("width", [1280, 1600])
 def test_sweep_legend_beside_the_plot_and_axis_title_whole(page, width):
     page.set_viewport_size({"width": width, "height": 900})
     start_page(page, "thesis-4cyl-gas")
+    page.select_option("#options-model", "frequency-sweep")
     page.get_by_label("Sweep step [rpm]").fill("50")
     assert run_to_end(page, "Speed sweep").get_attribute("data-status") == "succeeded"
     page.wait_for_selector("#plot-sweep .legend .traces")
