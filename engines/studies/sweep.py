@@ -174,7 +174,7 @@ class SweepOptions:
 
     model: str = fd.choice("analytic", choices=tuple(m for m in MODELS if m != "sweep"), label="Model",
                            help="the model run at every point")
-    model_options: dict = fd.mapping(label="Model options", help="that model's options, the same at every point")
+    model_options: dict = fd.mapping(label="Its options", help="that model's options, the same at every point")
     parameters: dict | None = fd.mapping(nullable=True, label="Parameters",
                                          help="{path: values}: the full grid (or give points)")
     points: list | None = fd.json_value(None, label="Points", help="an explicit list of {path: value} objects")

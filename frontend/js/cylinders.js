@@ -4,7 +4,7 @@
 
 import { fmtInput } from "./units.js";
 import { setPath } from "./paths.js";
-import { defaultOf, fieldAt, isNullable, kindOf, labelOf, objectFields, rangeText, unitOf } from "./schema.js";
+import { defaultObject, defaultOf, fieldAt, isNullable, kindOf, labelOf, objectFields, rangeText, unitOf } from "./schema.js";
 
 /** `[[name, fieldSchema]]` of the cylinder's numeric fields. */
 const cylinderColumns = () => objectFields("Cylinder").filter(([, fs]) => ["number", "integer"].includes(kindOf(fs)));
@@ -52,7 +52,7 @@ export function addCylinder(spec) {
   const cycleDeg = spec.cycle === "two_stroke" ? 360 : 720;
   const first = spec.cycle === "two_stroke" ? 0 : 360;
   const cyls = spec.cylinders;
-  const last = cyls.at(-1) ?? { tdc_deg: 0, firing_deg: first, bank_deg: 0, axial_position_m: -AXIAL_PITCH_M };
+  const last = cyls.at(-1) ?? { ...defaultObject("Cylinder"), tdc_deg: 0, firing_deg: first, axial_position_m: -AXIAL_PITCH_M };
   const pitch = cyls.length > 1 ? (last.axial_position_m ?? 0) - (cyls.at(-2).axial_position_m ?? 0) : AXIAL_PITCH_M;
   const offset = (c) => mod((c.firing_deg ?? 0) - (c.tdc_deg ?? 0), 360);
   const order = cyls.map((c, i) => [mod((c.firing_deg ?? 0) - first, cycleDeg), i]).sort((a, b) => a[0] - b[0]);

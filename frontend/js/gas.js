@@ -2,9 +2,10 @@
 // pressure_pa; the speed from a speed_rpm column, a "# speed_rpm = N" line or the file name) and list them.
 
 import { fmtInput } from "./units.js";
+import { defaultObject } from "./schema.js";
 
 /** `{speed_rpm, crank_deg, pressure_pa}` from CSV text; throws an Error naming the problem. */
-export function parsePressureCsv(text, fileName = "") {
+export function parsePressureCsv(text, fileName = "", fallbackSpeedRpm = null) {
   const lines = text.split(/\r?\n/).map((l) => l.trim()).filter(Boolean);
   let speed = null;
   const data = [];
@@ -39,12 +40,13 @@ export function parsePressureCsv(text, fileName = "") {
     const m = fileName.match(/(\d+(?:\.\d+)?)\s*_?rpm/i);
     if (m) speed = Number(m[1]);
   }
-  return { speed_rpm: Number.isFinite(speed) && speed > 0 ? speed : 4000, crank_deg: crank, pressure_pa: pressure };
+  // A file that names no speed takes the set-up's speed (the table's speed field shows it for editing).
+  return { speed_rpm: Number.isFinite(speed) && speed > 0 ? speed : fallbackSpeedRpm, crank_deg: crank, pressure_pa: pressure };
 }
 
 /** The upload control and the list of tables in the spec (`spec.gas.tables`). */
 export function renderGasTables(root, state, changed) {
-  const gas = state.spec.gas ?? (state.spec.gas = { kind: "default" });
+  const gas = state.spec.gas ?? (state.spec.gas = defaultObject("Gas"));
   root.replaceChildren();
   root.hidden = gas.kind !== "table";
   const upload = document.createElement("div");
@@ -61,7 +63,7 @@ export function renderGasTables(root, state, changed) {
     err.textContent = "";
     try {
       for (const file of input.files) {
-        gas.tables = [...(gas.tables ?? []), parsePressureCsv(await file.text(), file.name)];
+        gas.tables = [...(gas.tables ?? []), parsePressureCsv(await file.text(), file.name, state.spec.speed_rpm)];
       }
     } catch (e) {
       err.textContent = e.message;

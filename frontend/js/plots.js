@@ -9,7 +9,7 @@ import { fmt } from "./units.js";
 const UIREVISION = "cranksim"; // constant: zoom and legend state survive Plotly.react
 
 export const MODEL_STYLE = MODEL_PALETTE.models;
-const DRAW_ORDER = ["kinetostatic", "analytic", "frequency", "frequency-sweep", "mbs-runup", "mbs", "compare"];
+const DRAW_ORDER = MODEL_PALETTE.draw_order; // bottom to top: the wide reference band first, MBS on top
 const DASHES = ["solid", "dash", "dot", "dashdot", "longdash", "longdashdot"];
 const PALETTE = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666"];
 const CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["select2d", "lasso2d"] };
@@ -214,7 +214,7 @@ function sweepFigure(runs, section) {
 
 function campbellFigure(runs, options) {
   const traces = [];
-  let range = [options.speed_from_rpm ?? 1000, options.speed_to_rpm ?? 7000];
+  let range = [options.speed_from_rpm, options.speed_to_rpm]; // the frequency-sweep options, server defaults filled in
   let fmax = 0;
   // The latest run that holds natural frequencies wins (one Campbell diagram at a time).
   const part = runs.flatMap((run) => splitResult(run.result).map((p) => ({ ...p, run }))).filter((p) => naturalFrequencies(p).length).at(-1);

@@ -1,7 +1,8 @@
 // Reading result JSON defensively: split a compare result into one part per model, find the
 // Table-14 differences, whatever exact shape the compare engine settles on. Render what is present.
 
-export const CURVE_MODELS = ["mbs", "kinetostatic", "analytic", "frequency", "mbs-runup", "frequency-sweep"];
+/** The models a compare result holds curves of, in the server's order (series.models). */
+const curveModels = (result) => Object.keys(result.series?.models ?? result.models ?? {});
 
 const isObj = (v) => v !== null && typeof v === "object" && !Array.isArray(v);
 const isSeriesLike = (v) => isObj(v) && Object.values(v).some((x) => Array.isArray(x));
@@ -12,7 +13,7 @@ export function splitResult(result) {
   if (result.model !== "compare") return [{ model: result.model, series: result.series ?? {}, scalars: result.scalars ?? {} }];
   const parts = [];
   const shared = result.series?.shaft_deg ?? result.shaft_deg ?? result.grid?.shaft_deg;
-  for (const model of CURVE_MODELS) {
+  for (const model of curveModels(result)) {
     // Known layout (engines/compare.py): series.models.<model> curves, scalars.<model> numbers.
     for (const holder of [result.series?.models, result.models, result.results, result.curves, result.series]) {
       let found = null;
@@ -28,7 +29,7 @@ export function splitResult(result) {
   }
   // Flat form: "mbs_torque_nm" / "torque_nm_mbs" keys in one series object.
   if (!parts.length && isObj(result.series)) {
-    for (const model of CURVE_MODELS) {
+    for (const model of curveModels(result)) {
       const tag = model.replace("-", "_");
       const series = { shaft_deg: shared };
       for (const [key, value] of Object.entries(result.series)) {
