@@ -155,7 +155,8 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
     differences = scalars.get("differences", [])
     parts = ["<h2>Summary: largest differences between MBS and the reference models</h2>",
              '<p class="caption">As in the thesis (Table 14): the largest difference between the MBS curve and the'
-             " reference curve over the cycle, relative to the MBS amplitude (half peak-to-peak). References: the"
+             " reference curve over the cycle, relative to the MBS amplitude (the largest magnitude of the MBS curve,"
+             " max|MBS|, as in the thesis' appendix). References: the"
              " kinetostatic model; for the section moments the equivalent torsional model in the frequency domain."
              f" Below {100 * SIGNIFICANT:g} % the difference is marked not significant.</p>"]
     rows = []
@@ -166,7 +167,8 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
         if _constant_by_definition(d):
             rel, verdict = None, "kinetostatic speed constant by definition"
         rows.append([_e(title), _e(d["reference"]), _num(d["mbs_value"]), _num(d["reference_value"]),
-                     _num(abs(d["mbs_value"] - d["reference_value"])), _num(d["mbs_amplitude"]), _pct(rel),
+                     _num(d.get("difference", abs(d["mbs_value"] - d["reference_value"]))), _num(d["mbs_amplitude"]),
+                     _pct(rel),
                      _num(d["angle_deg"], 1), _e(verdict)])
     parts.append(_table(["quantity", "reference", "MBS", "reference value", "difference", "MBS amplitude",
                          "rel. difference", "at shaft angle [deg]", ""], rows, left=2))

@@ -59,7 +59,7 @@ from engines.mbs import (
 from engines.presets import preset
 
 PRESETS = ("thesis-2cyl-gas", "thesis-4cyl-gas")
-OPTIONS = MbsOptions()  # 400 steps/rev, 2 settle + 1 cycle, rho_inf 0.9
+OPTIONS = MbsOptions(steps_per_rev=400)  # 400 steps/rev, 2 settle + 1 cycle, rho_inf 0.9
 NEWTON_RTOL = 1e-10  # both codes
 REPEATS = 3  # best of
 
@@ -269,7 +269,7 @@ def long_runs():
     print(f"thesis-2cyl-gas 100 revolutions: {wall:.2f} s wall ({result.scalars['solve_wall_s']:.2f} s solve),"
           f" mean speed {result.scalars['mean_speed_rpm']:.4f} rpm")
     t0 = time.perf_counter()
-    runup = run_mbs_runup(spec, RunupOptions())
+    runup = run_mbs_runup(spec, RunupOptions(steps_per_rev_at_start=800))
     wall = time.perf_counter() - t0
     assert runup.ok, runup.message
     s = runup.scalars

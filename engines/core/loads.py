@@ -3,7 +3,9 @@
 Load kinds (``Load.kind``):
 
 ==============  ============================================================================
-``mean_gas``    a constant moment equal to the mean gas moment of all cylinders (steady state)
+``mean_gas``    the constant moment that holds the nominal mean speed (steady state): the mean gas moment
+                of all cylinders less the mean moment the shaft's dampers dissipate
+                (:func:`holding_moment_nm`; the rigid models have no dampers, the MBS measures it)
 ``constant``    the constant ``moment_nm``
 ``damping``     ``coefficient_nms_per_rad * omega``: a speed-proportional load (e.g. a propeller
                 linearised, a dynamometer); its mean at a speed is ``b w``, its fluctuating part a
@@ -40,3 +42,14 @@ def mean_moment_nm(load: Load, mean_gas_total_nm, speed_rpm):
     """The mean load moment [Nm] at a (mean) speed: constant part plus ``b w``; arrays broadcast."""
     return constant_moment_nm(load, mean_gas_total_nm) + damping_nms_per_rad(load) * rpm_to_rad_s(
         np.asarray(speed_rpm, dtype=float) if np.ndim(speed_rpm) else float(speed_rpm))
+
+
+def holding_moment_nm(load: Load, mean_gas_total_nm, dissipated_nm=0.0):
+    """The constant load moment [Nm] of a steady state at the nominal mean speed.
+
+    Over one working cycle the gas does ``cycle * M_gas`` of work, the load takes ``cycle * M_L`` and the
+    dampers the energy ``E``: ``M_L = M_gas - E / cycle`` for kind ``mean_gas`` (``dissipated_nm = E / cycle``,
+    the mean moment of the dampers); other kinds: :func:`constant_moment_nm` (their own physics)."""
+    if load.kind == "mean_gas":
+        return mean_gas_total_nm - dissipated_nm
+    return constant_moment_nm(load, mean_gas_total_nm)

@@ -42,8 +42,9 @@ def static_moments():
                      help="include the order-0 section moments, or exclude them (V-Engine)")
 
 
-def steps_per_rev(default: int = 400, label: str = "Steps per revolution"):
-    return fd.integer(default, lo=20, hi=20000, label=label, help="time steps per crank revolution (thesis: 400)")
+def steps_per_rev(default: int | str = "auto", label: str = "Steps per revolution"):
+    return fd.integer(default, lo=20, hi=20000, label=label, auto=True,
+                      help="time steps per crank revolution; auto: from the highest torsional mode (thesis: 400)")
 
 
 def settle_cycles():

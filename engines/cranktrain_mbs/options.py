@@ -17,7 +17,8 @@ def _path():
 class MbsOptions:
     """Options of the steady-state multibody run.
 
-    steps_per_rev : time steps per crank revolution (thesis: 400)
+    steps_per_rev : time steps per crank revolution, or "auto" (default): from the highest torsional mode,
+        so that its generalized-alpha period error stays below ``accuracy.PERIOD_ERROR_BOUND`` (thesis: 400)
     settle_cycles : working cycles run and dropped before the reported ones
     cycles : working cycles reported
     rho_inf : spectral radius at infinity of generalized-alpha (1 = no numerical damping)
@@ -25,9 +26,13 @@ class MbsOptions:
         kinetostatic assumption (thesis 5.3.3: the MBS then reproduces the kinetostatic model)
     stiffness_factor : multiplies every crankshaft stiffness (thesis 5.4.9: 100 for a stiff shaft)
     path : "auto", "numpy" or "compiled" implementation of the integrator
+    error_estimate : run again at half the step and report ``<quantity>_error_estimate`` (Richardson)
+    error_tolerance : an error estimate above this fraction of its quantity's range is a warning
+    speed_tolerance : a mean speed off nominal, or a drift of the cycle mean speeds per cycle, by more than
+        this fraction of the nominal speed (the drift: a hundredth of it) is a warning
     """
 
-    steps_per_rev: int = opt.steps_per_rev()
+    steps_per_rev: int | str = opt.steps_per_rev()
     settle_cycles: int = opt.settle_cycles()
     cycles: int = fd.integer(1, lo=1, hi=1000, label="Kept cycles", help="working cycles reported")
     rho_inf: float = opt.rho_inf()
@@ -35,6 +40,13 @@ class MbsOptions:
                                       help="drive every crank at constant speed (the kinetostatic assumption)")
     stiffness_factor: float = opt.stiffness_factor()
     path: str = _path()
+    error_estimate: bool = fd.boolean(True, label="Error estimate",
+                                      help="run again at half the step: an estimated discretization error per maximum")
+    error_tolerance: float = fd.number(0.005, lo=0.0, hi=1.0, lo_open=True, label="Error tolerance",
+                                       help="an error estimate above this fraction of the quantity's range warns")
+    speed_tolerance: float = fd.number(5e-4, lo=0.0, hi=1.0, lo_open=True, label="Speed tolerance",
+                                       help="mean speed off nominal by more than this fraction warns"
+                                            " (drift per cycle: a hundredth of it)")
 
     def __post_init__(self):
         fd.validate(self)
@@ -59,10 +71,13 @@ class RunupOptions:
         accelerate by itself (the run ends at speed_to_rpm or after ``max_time_s``)
     rate_rpm_per_s : ramp rate of the drive
     steps_per_rev_at_start : time step, constant over the run, as a fraction of the first revolution
-        (thesis: 800); the steps per revolution fall as the speed grows
+        (thesis: 800); "auto" (default): the step the highest torsional mode needs at ``speed_to_rpm``
+        (the finest need over the ramp), so every speed of the ramp gets at least the steady state's resolution
     drive_damping_nms_per_rad : damper between the speed ramp and crank 1 (default: 20 x shaft inertia
         per second, which follows the ramp within a fraction of a percent)
-    The gas pressure is the description's curve at its nominal speed throughout, as in the thesis.
+    The gas pressure follows the instantaneous speed: the description's tables interpolated over speed the
+    way the frequency sweep does (:func:`engines.gas.pressure.gas_curves_over_speed`), or the one curve of
+    a speed-independent gas description.
     """
 
     speed_from_rpm: float = fd.number(1000.0, lo=10.0, hi=30000.0, unit="rpm", display="rpm", label="Run-up from")
@@ -74,7 +89,7 @@ class RunupOptions:
                                      help="reduced_load: constant load as a fraction of the mean gas moment")
     max_time_s: float = fd.number(30.0, lo=0.01, hi=3600.0, unit="s", label="Longest run-up",
                                   help="reduced_load: the run ends after this time at the latest")
-    steps_per_rev_at_start: int = opt.steps_per_rev(800, "Steps per revolution at start")
+    steps_per_rev_at_start: int | str = opt.steps_per_rev("auto", "Steps per revolution at start")
     rho_inf: float = opt.rho_inf()
     stiffness_factor: float = opt.stiffness_factor()
     drive_damping_nms_per_rad: float | None = fd.number(

@@ -1,14 +1,38 @@
-"""The steady-state multibody run (model ``mbs``): started from the rigid-shaft steady state (thesis 4.1)."""
+"""The steady-state multibody run (model ``mbs``): started from the rigid-shaft steady state (thesis 4.1).
+
+One run is one or more integrations on the same step grid:
+
+1. the run itself, ``settle_cycles`` dropped and ``cycles`` reported. Load kind ``mean_gas`` means the load
+   that holds the nominal mean speed (:func:`engines.core.loads.holding_moment_nm`): over a working cycle
+   the gas does ``4 pi M_gas`` of work, the load takes ``4 pi M_L``, the dampers the energy ``E`` and the
+   mass forces none, so ``M_L = M_gas - E / (4 pi)``. The first run holds ``M_gas``; when its cycle mean
+   speeds drift by more than the tolerance (near a resonance the dampers take a few Nm), ``E`` is measured
+   over its last cycle and the run is repeated with the corrected load (an iteration on the load moment,
+   at most ``LOAD_ITERATIONS`` repetitions; a governor would add a damper to ground that changes the speed
+   fluctuation the thesis compares). ``load_iterations`` reports the repetitions;
+2. with ``error_estimate`` the same run at half the step. Generalized-alpha converges with order 2 (the
+   issue's study: order 2.0-2.2), so the error of a reported value ``y_h`` is ``(y_h - y_{h/2}) 4 / 3``
+   (Richardson), reported as ``<quantity>_error_estimate``. Cost: twice the steps of the run (three times
+   the wall time of a run without it); ``error_estimate=false`` turns it off.
+
+The step: ``steps_per_rev = "auto"`` resolves the highest torsional mode (:mod:`.accuracy`); a number is
+honoured, with a warning when it leaves that mode's period error above the bound. Every result reports the
+mean speed it ran at, the drift of the cycle mean speeds, and warns when either is off by more than
+``speed_tolerance``.
+"""
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from engines.core import loads
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
 from engines.core.units import rad_s_to_rpm, revolution_s
+from engines.cranktrain_mbs.accuracy import choose_steps
 from engines.cranktrain_mbs.assembly import (
     SPLINE_MARGIN_ROWS,
     build_model,
@@ -18,10 +42,28 @@ from engines.cranktrain_mbs.assembly import (
 )
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
+from engines.gas.pressure import mean_gas_moment_nm
 from engines.mbs import (
+    Moment,
     recover,
     simulate,
 )
+
+LOAD_ITERATIONS = 2  # Repetitions of a drifting mean_gas run with the load corrected by the dissipated energy.
+NEGLIGIBLE_RANGE = 1e-6  # A quantity whose range is below this (N or Nm) gets no error warning (e.g. 0 by symmetry).
+RUN_MARGIN = 0.01  # Simulated time beyond the nominal duration, as a fraction (a slightly slow shaft).
+STALL_FRACTION = 0.5  # A shaft that turned less than this share of the cycles in the extended time stalled.
+DRIFT_SHARE = 0.01  # The drift tolerance per cycle is this share of the mean-speed tolerance.
+RICHARDSON = 4.0 / 3.0  # Error of y_h from y_h - y_{h/2} for a method of order 2: 2^2 / (2^2 - 1).
+ESTIMATED = (  # Reported maxima that get an error estimate: scalar name, the series whose range scales it.
+    ("torque_max_nm", "torque_nm"),
+    ("torque_min_nm", "torque_nm"),
+    ("free_force_vertical_max_n", "free_force_vertical_n"),
+    ("free_force_vertical_min_n", "free_force_vertical_n"),
+    ("free_force_horizontal_max_n", "free_force_horizontal_n"),
+    ("free_force_horizontal_min_n", "free_force_horizontal_n"),
+)
+ESTIMATED_PER_SECTION = ("section_moment_max_abs_nm", "section_moment_amplitude_nm")  # lists, one per section
 
 
 def initial_speed_rad_s(spec: Cranktrain, options: MbsOptions) -> tuple[float, str]:
@@ -36,52 +78,102 @@ def initial_speed_rad_s(spec: Cranktrain, options: MbsOptions) -> tuple[float, s
     return float(rigid.scalars["initial_speed_rad_s"]), ""
 
 
-def progress_adapter(progress, label: str, t_end: float):
-    """The integrator's ``progress(t, fraction)`` as the models' ``progress(fraction, message)``."""
+def progress_adapter(progress, label: str, t_end: float, share: tuple[float, float] = (0.0, 1.0)):
+    """The integrator's ``progress(t, fraction)`` as the models' ``progress(fraction, message)``, mapped onto
+    the ``share = (start, width)`` of the whole run."""
     if progress is None:
         return None
 
     def report(t, fraction):
-        return progress(float(fraction), f"{label}: simulated {t:.4g} of {t_end:.4g} s")
+        return progress(share[0] + share[1] * float(fraction), f"{label}: simulated {t:.4g} of {t_end:.4g} s")
 
     return report
 
 
-def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) -> ModelResult:
-    """Steady-state multibody run: start in motion, settle, report ``cycles`` on the shaft-angle grid."""
-    options = options or MbsOptions()
-    omega0, problem = initial_speed_rad_s(spec, options)
-    if problem:
-        return failed("mbs", spec, problem)
-    model = build_model(spec, omega0, options)
+def _has_dampers(spec: Cranktrain) -> bool:
+    shaft = spec.crankshaft
+    return any(b > 0.0 for b in shaft.relative_damping_nms_per_rad + shaft.absolute_damping_nms_per_rad)
+
+
+def dissipated_moment_nm(model, sim, cycle_rad: float) -> float:
+    """Energy the crankshaft dampers dissipated in the last full working cycle of ``sim``, over the cycle angle
+    [Nm]: ``(sum_s b_s (w_s+1 - w_s)^2 + sum_k d_k w_k^2)`` integrated over the cycle's time / cycle angle."""
+    spec = model.spec
+    n = spec.n_cylinders
+    omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
+    relative = np.asarray(model.section_damping, dtype=float).reshape(-1, 1) * np.diff(omega, axis=0) ** 2
+    absolute = np.asarray(spec.crankshaft.absolute_damping_nms_per_rad, dtype=float)[:, None] * omega**2
+    power = relative.sum(axis=0) + absolute.sum(axis=0)
+    shaft = sim.coordinate("crank1") - model.pin_offsets_rad[0]
+    last = math.floor(shaft[-1] / cycle_rad)
+    if last < 1:
+        return 0.0
+    energy = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(sim.t))])
+    at = CubicSpline(shaft, sim.t)([(last - 1) * cycle_rad, last * cycle_rad])
+    return float(np.diff(np.interp(at, sim.t, energy))[0] / cycle_rad)
+
+
+@dataclass
+class _Integration:
+    """One integration of the cranktrain and what it took."""
+
+    model: object
+    sim: object
+    stats: dict
+    reached_cycles: float
+
+
+def _integrate(spec, omega0, options, steps_per_rev, cycles, load, progress, label, share) -> _Integration:
+    model = build_model(spec, omega0, options, load=load)
     rev_s = revolution_s(spec.speed_rpm)
-    cycle_rev = spec.cycle_deg / 360.0
-    step = rev_s / options.steps_per_rev
-    t_end = options.total_cycles * cycle_rev * rev_s + 4 * step  # a little past the last cycle
+    cycle_rad = math.radians(spec.cycle_deg)
+    step = rev_s / steps_per_rev
+    t_end = cycles * spec.cycle_deg / 360.0 * rev_s * (1.0 + RUN_MARGIN) + 4 * step
     started = time.perf_counter()
-    sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
-                   progress=progress_adapter(progress, "mbs", t_end))
-    wall = time.perf_counter() - started
+    sim = None
+    for _ in range(2):  # a second, longer attempt when a slow (not stalled) shaft did not finish
+        sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
+                       progress=progress_adapter(progress, label, t_end, share))
+        if not sim.success:
+            break
+        reached = (sim.coordinate("crank1")[-1] - model.pin_offsets_rad[0]) / cycle_rad
+        if reached >= cycles or reached < STALL_FRACTION * cycles:
+            break
+        t_end = t_end * cycles / reached * (1.0 + RUN_MARGIN) + 4 * step
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations,
-             "factorizations": sim.stats.factorizations, "solve_wall_s": wall, "initial_speed_rad_s": omega0}
+             "factorizations": sim.stats.factorizations, "solve_wall_s": time.perf_counter() - started}
+    reached = (sim.coordinate("crank1")[-1] - model.pin_offsets_rad[0]) / cycle_rad if sim.success else 0.0
+    return _Integration(model, sim, stats, float(reached))
+
+
+def _status_failure(spec, run: _Integration, options, stats) -> ModelResult | None:
+    sim = run.sim
     if not sim.success:
         return ModelResult(model="mbs", spec=spec, status="failed" if sim.status == "failed" else "cancelled",
                            message=f"multibody integration {sim.status}: {sim.message}", scalars=stats)
+    if run.reached_cycles < options.total_cycles:
+        duration = sim.t[-1] - sim.t[0]
+        mean_rpm = rad_s_to_rpm(run.reached_cycles * math.radians(spec.cycle_deg) / duration)
+        return failed("mbs", spec, f"the shaft stalled: it turned only {run.reached_cycles:.3f} of"
+                                   f" {options.total_cycles} cycles in {duration:.4g} s (mean speed {mean_rpm:.0f} rpm,"
+                                   f" nominal {spec.speed_rpm:g} rpm)", scalars=stats)
+    return None
+
+
+def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_rev: int):
+    """Series, per-cylinder series and scalars of the reported cycles."""
+    model, sim = run.model, run.sim
     cycle = math.radians(spec.cycle_deg)
+    cycle_rev = spec.cycle_deg / 360.0
     shaft_rad = sim.coordinate("crank1") - model.pin_offsets_rad[0]
-    reached = shaft_rad[-1] / cycle
-    if reached < options.total_cycles:
-        return failed("mbs", spec, f"the shaft turned only {reached:.3f} of {options.total_cycles} cycles in the"
-                                   f" simulated time (mean speed far below nominal: stalled?)", scalars=stats)
     start = options.settle_cycles * cycle
     bounds = CubicSpline(shaft_rad, sim.t)(np.arange(options.total_cycles + 1) * cycle)
     # The reported cycles (and a margin for the spline) get the consistent index-1 velocities and
     # multipliers: the index-3 ones carry an O(h) error of 0.4 % of the free-force amplitude at 400 steps/rev.
     first = max(0, int(np.searchsorted(shaft_rad, start)) - SPLINE_MARGIN_ROWS)
     recovered = recover(sim.select(slice(first, None)))
-    stats["solve_wall_s"] = time.perf_counter() - started
     h = histories(model, recovered)
-    per_cycle = options.steps_per_rev * int(round(cycle_rev))
+    per_cycle = steps_per_rev * int(round(cycle_rev))
     grid = start + np.arange(per_cycle * options.cycles) * cycle / per_cycle  # every reported cycle
     series = resample(h, grid)
     cycle_speeds_rpm = rad_s_to_rpm(cycle / np.diff(bounds))
@@ -94,10 +186,8 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     z = np.array([c.axial_position_m for c in spec.cylinders])[:, None]
     series["free_moment_transverse_nm"] = (z * per_crank["cylinder_free_force_vertical_n"]).sum(axis=0)
     series["free_moment_vertical_nm"] = (z * per_crank["cylinder_free_force_horizontal_n"]).sum(axis=0)
-    series["section_moment_nm"] = list(series["section_moment_nm"])
-    series["twist_rad"] = list(series["twist_rad"])
-    series["crank_speed_rad_s"] = list(series["crank_speed_rad_s"])
-    series["crank_acceleration_rad_s2"] = list(series["crank_acceleration_rad_s2"])
+    for name in ("section_moment_nm", "twist_rad", "crank_speed_rad_s", "crank_acceleration_rad_s2"):
+        series[name] = list(series[name])
     series["time_s"] = series["time_s"] - series["time_s"][0]
     series = {"shaft_deg": np.rad2deg(grid - start), **series}
     cylinders = [{"piston_travel_m": per_crank["piston_travel_m"][k],
@@ -107,21 +197,140 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
                   "bearing_force_horizontal_n": per_crank["bearing_force_horizontal_n"][k]}
                  for k in range(spec.n_cylinders)]
     sections = series["section_moment_nm"]
+    drift = float(np.diff(cycle_speeds_rpm)[-1]) if options.total_cycles > 1 else 0.0
     scalars = {
-        **stats,
         "mean_speed_rpm": rad_s_to_rpm(mean_omega),
-        "mean_speed_drift_rpm_per_cycle": float(np.diff(cycle_speeds_rpm)[-1]) if options.total_cycles > 1 else 0.0,
+        "speed_drift_per_cycle_rpm": drift,
         "cycle_mean_speeds_rpm": cycle_speeds_rpm.tolist(),
         "cyclic_irregularity": float((omega.max() - omega.min()) / mean_omega),
         "omega_min_rad_s": float(omega.min()),
         "omega_max_rad_s": float(omega.max()),
-        "load_moment_nm": load_moment_nm(spec) if not options.constant_speed else float("nan"),
         "section_moment_mean_nm": [float(np.mean(m)) for m in sections],
         "section_moment_amplitude_nm": [float(0.5 * np.ptp(m)) for m in sections],
+        "section_moment_max_abs_nm": [float(np.max(np.abs(m))) for m in sections],
         **torque_scalars(series["torque_nm"]),
         **free_force_scalars(series, spec.cycle_deg * options.cycles),
     }
-    if options.constant_speed:
-        del scalars["load_moment_nm"]
+    return series, cylinders, scalars
+
+
+def error_estimates(coarse: tuple, fine: tuple, tolerance: float) -> tuple[dict, list[str]]:
+    """``<quantity>_error_estimate`` scalars of the run ``coarse`` from the run at half its step ``fine`` (each
+    ``(series, scalars)``), and a warning per estimate above ``tolerance`` times its quantity's range."""
+    (series, scalars), (fine_series, fine_scalars) = coarse, fine
+    out, warnings = {}, []
+
+    def check(name, estimate, span):
+        if span > NEGLIGIBLE_RANGE and estimate > tolerance * span:
+            warnings.append(f"{name}: estimated discretization error {estimate:.3g} is {100 * estimate / span:.2g} %"
+                            f" of its range {span:.4g} (error_tolerance {100 * tolerance:g} %): use more steps_per_rev")
+
+    for name, curve in ESTIMATED:
+        if name in scalars and name in fine_scalars:
+            out[f"{name}_error_estimate"] = RICHARDSON * abs(scalars[name] - fine_scalars[name])
+            check(name, out[f"{name}_error_estimate"], float(np.ptp(series[curve])))
+    spans = [float(np.ptp(m)) for m in series["section_moment_nm"]]
+    for name in ESTIMATED_PER_SECTION:
+        values = [RICHARDSON * abs(a - b) for a, b in zip(scalars[name], fine_scalars[name], strict=True)]
+        out[f"{name}_error_estimate"] = values
+        for k, (value, span) in enumerate(zip(values, spans, strict=True), start=1):
+            check(f"{name}[{k}]", value, span)
+    # Whole curves: the half-step run's grid holds every point of the run's grid (every second one).
+    def curve(a, b):
+        return RICHARDSON * float(np.max(np.abs(np.asarray(a) - np.asarray(b)[::2])))
+
+    out["torque_nm_error_estimate"] = curve(series["torque_nm"], fine_series["torque_nm"])
+    check("torque_nm (curve)", out["torque_nm_error_estimate"], float(np.ptp(series["torque_nm"])))
+    pairs = zip(series["section_moment_nm"], fine_series["section_moment_nm"], strict=True)
+    out["section_moment_nm_error_estimate"] = [curve(a, b) for a, b in pairs]
+    for k, (value, span) in enumerate(zip(out["section_moment_nm_error_estimate"], spans, strict=True), start=1):
+        check(f"section_moment_nm[{k}] (curve)", value, span)
+    return out, warnings
+
+
+def speed_warnings(spec: Cranktrain, scalars: dict, tolerance: float, nominal_label: str = "") -> list[str]:
+    """Warnings when the mean speed is off nominal or the cycle mean speeds drift (``tolerance``: a fraction
+    of the nominal speed; the drift per cycle: ``DRIFT_SHARE`` of it)."""
+    out = []
+    mean, nominal = scalars["mean_speed_rpm"], spec.speed_rpm
+    if abs(mean / nominal - 1.0) > tolerance:
+        out.append(f"the run's mean speed is {mean:.6g} rpm, not the nominal {nominal:g} rpm"
+                   f" ({100 * (mean / nominal - 1):+.3g} %, speed_tolerance {100 * tolerance:g} %){nominal_label}")
+    drift = scalars["speed_drift_per_cycle_rpm"]
+    if abs(drift) > DRIFT_SHARE * tolerance * nominal:
+        out.append(f"the cycle mean speed drifts by {drift:+.3g} rpm per cycle (more than"
+                   f" {DRIFT_SHARE * tolerance * nominal:.3g} rpm): not a steady state")
+    return out
+
+
+def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) -> ModelResult:
+    """Steady-state multibody run: start in motion, settle, report ``cycles`` on the shaft-angle grid."""
+    options = options or MbsOptions()
+    warnings = []
+    if options.constant_speed:  # every crank driven: no torsional vibration to resolve
+        steps = 400 if options.steps_per_rev == "auto" else options.steps_per_rev
+        choice = None
+    else:
+        choice = choose_steps(spec, options.steps_per_rev, spec.speed_rpm, options.rho_inf, options.stiffness_factor)
+        steps = choice.steps_per_rev
+        warnings += [choice.warning] if choice.warning else []
+    omega0, problem = initial_speed_rad_s(spec, options)
+    if problem:
+        return failed("mbs", spec, problem)
+    mean_gas = float(mean_gas_moment_nm(spec).sum())
+    hold = spec.load.kind == "mean_gas" and not options.constant_speed
+    total = options.total_cycles
+    work = [total, 2 * total if options.error_estimate else 0]
+    stats = {"initial_speed_rad_s": omega0, "steps_per_rev": steps}
+    dissipated, load, iterations = 0.0, None, 0
+    while True:
+        if hold:
+            load = Moment("load", body="crank1",
+                          value=-float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)))
+        fraction = sum(work[:1]) * (iterations + 1) + work[1]
+        run = _integrate(spec, omega0, options, steps, total, load, progress, "mbs",
+                         (iterations * total / fraction, total / fraction))
+        stats.update(run.stats)
+        failure = _status_failure(spec, run, options, stats)
+        if failure is not None:
+            return failure
+        series, cylinders, scalars = _reduce(spec, run, options, steps)
+        if not hold or not _has_dampers(spec) or iterations >= LOAD_ITERATIONS:
+            break
+        if not speed_warnings(spec, scalars, options.speed_tolerance):
+            break
+        dissipated = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
+        iterations += 1
+    share_done = (work[0] * (iterations + 1)) / (work[0] * (iterations + 1) + work[1])
+    if choice is not None and choice.mode:
+        stats.update({"highest_mode_hz": choice.frequency_hz, "highest_mode_steps_per_period": choice.steps_per_period,
+                      "highest_mode_period_error": choice.period_error if math.isfinite(choice.period_error) else None})
+    if not options.constant_speed:
+        stats["load_moment_nm"] = (float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)) if hold
+                                   else load_moment_nm(spec))
+        stats["dissipated_moment_nm"] = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
+        stats["load_iterations"] = iterations
+    scalars = {**stats, **scalars}
+    if options.error_estimate:
+        fine = _integrate(spec, omega0, options, 2 * steps, total, load, progress, "mbs (half step, error estimate)",
+                          (share_done, 1.0 - share_done))
+        failure = _status_failure(spec, fine, options, stats)
+        if failure is not None and failure.status == "cancelled":
+            return failure
+        if failure is not None:
+            warnings.append(f"no error estimate: the run at half the step failed ({failure.message})")
+        else:
+            fine_series, _, fine_scalars = _reduce(spec, fine, options, 2 * steps)
+            estimates, estimate_warnings = error_estimates((series, scalars), (fine_series, fine_scalars),
+                                                           options.error_tolerance)
+            scalars.update(estimates)
+            scalars["error_estimate_wall_s"] = fine.stats["solve_wall_s"]
+            warnings += estimate_warnings
+    if not options.constant_speed:
+        label = ""
+        if spec.load.kind == "damping":
+            label = f" (the damping load {spec.load.coefficient_nms_per_rad:g} Nm s/rad sets the speed)"
+        warnings += speed_warnings(spec, scalars, options.speed_tolerance, label)
+    sim = run.sim
     return ModelResult(model="mbs", spec=spec, scalars=scalars, series=series, cylinders=cylinders,
-                       message=f"integrator: {sim.path} ({sim.path_note})" if sim.path_note else "")
+                       message=f"integrator: {sim.path} ({sim.path_note})" if sim.path_note else "", warnings=warnings)

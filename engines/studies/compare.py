@@ -1,8 +1,11 @@
 """The four models side by side on one shaft-angle grid, with the thesis' Table-14 metric.
 
-For each quantity the metric is the largest difference between the MBS and a reference model
-relative to the MBS amplitude (half peak-to-peak), with the shaft angle where it occurs and both
-values there (thesis 6, Table 14). References: the kinetostatic model for the angular velocity,
+For each quantity the metric is the thesis' (chapter 6, Table 14, appendix 11): the largest difference
+between the MBS and a reference model over the cycle relative to the MBS amplitude, which the thesis
+takes as the largest magnitude of the MBS curve, ``max|MBS - reference| / max|MBS|`` (its Numerical
+Result 1: 16.08 / 183.84 = 8.75 %; Numerical Result 4's amplitude 6522.44 N is max|MBS|). Columns as in
+the appendix: the MBS and the reference value at the angle of the largest difference, the difference, the
+MBS amplitude and the relative difference; plus the angle. References: the kinetostatic model for the angular velocity,
 the free forces and the torque; the equivalent torsional model in the frequency domain for the
 section moments (the kinetostatic model has no shaft torsion).
 """
@@ -13,6 +16,7 @@ import numpy as np
 
 from engines.core import options as opt
 from engines.core.results import ModelResult, failed
+from engines.cranktrain_mbs.accuracy import choose_steps
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.cranktrain_mbs.steady import run_mbs
 from engines.description import fields as fd
@@ -38,9 +42,11 @@ SIGNIFICANT = 0.02  # A relative difference below this is "not significant" ("-"
 class CompareOptions:
     """Options of the side-by-side run: the MBS settings, and the frequency model's."""
 
-    steps_per_rev: int = opt.steps_per_rev()
+    steps_per_rev: int | str = opt.steps_per_rev()
     settle_cycles: int = opt.settle_cycles()
     rho_inf: float = opt.rho_inf()
+    error_estimate: bool = fd.boolean(True, label="MBS error estimate",
+                                      help="the MBS runs again at half the step for its error estimates")
     harmonics: int = opt.harmonics()
     frahme: bool = opt.frahme()
     static_moments: str = opt.static_moments()
@@ -50,13 +56,14 @@ class CompareOptions:
 
 
 def largest_difference(mbs: np.ndarray, reference: np.ndarray, shaft_deg: np.ndarray) -> dict:
-    """Table-14 metric of one curve: max |mbs - reference| relative to the MBS amplitude."""
+    """Table-14 metric of one curve: ``max|mbs - reference| / max|mbs|`` over the cycle, with the appendix' columns
+    (MBS and reference value at the angle of the largest difference, the difference, the MBS amplitude)."""
     difference = np.abs(mbs - reference)
     at = int(np.argmax(difference))
-    amplitude = 0.5 * float(np.ptp(mbs))
+    amplitude = float(np.max(np.abs(mbs)))
     relative = float(difference[at] / amplitude) if amplitude > NEGLIGIBLE_AMPLITUDE else None
-    return {"relative_difference": relative, "angle_deg": float(shaft_deg[at]), "mbs_value": float(mbs[at]),
-            "reference_value": float(reference[at]), "mbs_amplitude": amplitude}
+    return {"mbs_value": float(mbs[at]), "reference_value": float(reference[at]), "difference": float(difference[at]),
+            "mbs_amplitude": amplitude, "relative_difference": relative, "angle_deg": float(shaft_deg[at])}
 
 
 def _curves(result: ModelResult, omega_rad_s: float | None = None) -> dict:
@@ -69,7 +76,8 @@ def _curves(result: ModelResult, omega_rad_s: float | None = None) -> dict:
 def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progress=None) -> ModelResult:
     """Kinetostatic, analytic, MBS and frequency models on one grid, and the MBS differences."""
     options = options or CompareOptions()
-    step_deg = 360.0 / options.steps_per_rev
+    steps = choose_steps(spec, options.steps_per_rev, spec.speed_rpm, options.rho_inf).steps_per_rev
+    step_deg = 360.0 / steps
     report = progress or (lambda fraction, message: True)
     report(0.0, "kinetostatic, analytic, frequency")
     results = {
@@ -86,12 +94,14 @@ def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progres
         return report(0.05 + 0.95 * fraction, "mbs")
 
     results["mbs"] = run_mbs(spec, MbsOptions(steps_per_rev=options.steps_per_rev, settle_cycles=options.settle_cycles,
-                                              rho_inf=options.rho_inf), progress=mbs_progress)
+                                              rho_inf=options.rho_inf, error_estimate=options.error_estimate),
+                             progress=mbs_progress)
     if results["mbs"].status == "cancelled":
         return ModelResult(model="compare", spec=spec, status="cancelled", message="cancelled")
     if not results["mbs"].ok:
         return failed("compare", spec, f"mbs: {results['mbs'].message}")
     for name, result in list(results.items()):
+        warnings += [f"{name}: {w}" for w in result.warnings]
         if not result.ok:
             warnings.append(f"{name} failed: {result.message}")
             del results[name]

@@ -95,8 +95,8 @@ class StudySettings:
     @property
     def mbs(self) -> dict:
         if self.quick:
-            return {"steps_per_rev": QUICK_STEPS_PER_REV, "settle_cycles": 0}
-        return {"steps_per_rev": 400, "settle_cycles": 2}
+            return {"steps_per_rev": QUICK_STEPS_PER_REV, "settle_cycles": 0, "error_estimate": False}
+        return {"steps_per_rev": 400, "settle_cycles": 2, "error_estimate": False}  # the thesis' settings
 
     @property
     def compare(self) -> dict:
@@ -172,7 +172,7 @@ def table14_point(task: dict) -> dict:
     spec = from_dict(task["spec"])
     options = dict(task["model_options"])
     compare = run_model("compare", spec, {**options, "static_moments": "include"})
-    mbs = {k: options[k] for k in ("steps_per_rev", "settle_cycles", "rho_inf") if k in options}
+    mbs = {k: options[k] for k in ("steps_per_rev", "settle_cycles", "rho_inf", "error_estimate") if k in options}
     if not compare.ok:
         return {"status": "failed", "message": f"compare: {compare.message}", "metrics": {}, "wall_s": 0.0}
     grid = compare.series["shaft_deg"]

@@ -80,7 +80,7 @@ def test_two_cylinder_steady_state_mean_speed_and_section_moment():
     mbs = run_mbs(spec, MbsOptions(settle_cycles=2, cycles=1))
     assert mbs.ok, mbs.message
     assert abs(mbs.scalars["mean_speed_rpm"] - 4000.0) < 0.05
-    assert abs(mbs.scalars["mean_speed_drift_rpm_per_cycle"]) < 0.01
+    assert abs(mbs.scalars["speed_drift_per_cycle_rpm"]) < 0.01
     cylinder2 = mean_gas_moment_nm(spec)[1]
     assert_allclose(mbs.scalars["section_moment_mean_nm"][0], cylinder2, rtol=5e-3)
 
@@ -189,7 +189,7 @@ def test_compiled_path_equals_numpy_path_on_the_cranktrain():
         assert relative_to_amplitude(results[1].series[quantity], results[0].series[quantity]) < 1e-9, quantity
     assert relative_to_amplitude(results[1].series["section_moment_nm"][0],
                                  results[0].series["section_moment_nm"][0]) < 1e-9
-    options = dict(speed_from_rpm=3000, speed_to_rpm=3200, rate_rpm_per_s=4000, steps_per_rev_at_start=200)
+    options = dict(speed_from_rpm=3000, speed_to_rpm=3400, rate_rpm_per_s=4000, steps_per_rev_at_start=200)
     runups = [run_mbs_runup(spec, RunupOptions(**options, path=path)) for path in ("numpy", "compiled")]
     assert all(r.ok for r in runups)
     assert_allclose(runups[1].series["section_moment_amplitude_nm"][0],
@@ -200,7 +200,7 @@ def test_two_cylinder_hundred_revolutions_hold_speed_and_amplitude():
     """Issue 5 / thesis 5.4: 100 revolutions at 4000 rpm from the steady-state start, no settling. Measured:
     mean 3999.9967 rpm (drift -1.6e-4 rpm per cycle), speed swing 1.725863..1.725927 rad/s per cycle."""
     spec = preset("thesis-2cyl-gas")
-    mbs = run_mbs(spec, MbsOptions(settle_cycles=0, cycles=50))
+    mbs = run_mbs(spec, MbsOptions(settle_cycles=0, cycles=50, steps_per_rev=400, error_estimate=False))
     assert mbs.ok, mbs.message
     assert abs(mbs.scalars["mean_speed_rpm"] - 4000.0) < 0.05
     assert np.max(np.abs(np.asarray(mbs.scalars["cycle_mean_speeds_rpm"]) - 4000.0)) < 0.05
@@ -212,8 +212,9 @@ def test_two_cylinder_hundred_revolutions_hold_speed_and_amplitude():
 
 
 def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
-    """Run-up 1000-7000 rpm of thesis-2cyl-gas with the RunupOptions defaults (2000 rpm/s, constant step
-    of 1/800 of the first revolution). The frequency-domain sweep puts the strongest resonances of the
+    """Run-up 1000-7000 rpm of thesis-2cyl-gas with the RunupOptions defaults (2000 rpm/s) and the thesis'
+    constant step of 1/800 of the first revolution; the gas curve follows the speed, as in the sweep.
+    The frequency-domain sweep puts the strongest resonances of the
     section moment where orders 13, 12 and 11 meet the 1252 Hz mode (peaks near 5790, 6250, 6810 rpm).
     The run-up integrates that mode with h f = 0.094, where generalized-alpha (rho_inf 0.9) lengthens the
     period by 2.87 % (theory, tests/engines/mbs/test_torsion.py): the MBS resonances sit at the sweep's
@@ -227,7 +228,7 @@ def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
     from tests.engines.mbs.test_torsion import period_error_theory
 
     spec = preset("thesis-2cyl-gas")
-    options = RunupOptions()
+    options = RunupOptions(steps_per_rev_at_start=800)
     runup = run_mbs_runup(spec, options)
     assert runup.ok, runup.message
     assert abs(runup.scalars["final_speed_rpm"] - 7000.0) < 20.0
@@ -244,7 +245,7 @@ def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
     step = 60.0 / options.speed_from_rpm / options.steps_per_rev_at_start
     elongation = period_error_theory(2 * np.pi * f_hz * step, options.rho_inf)
     assert 0.027 < elongation < 0.030
-    mbs_peaks = speed[find_peaks(amplitude, prominence=5.0)[0]]
+    mbs_peaks = speed[find_peaks(amplitude, prominence=3.0)[0]]  # the speed-dependent gas leaves flatter peaks
     for order in (13.0, 12.0, 11.0):
         critical = 60.0 * f_hz / order
         window = np.abs(sweep_speed - critical) < 100.0
