@@ -115,12 +115,21 @@ def thesis_4cyl_gas() -> Cranktrain:
                         flywheel_kgm2=0.5)
 
 
+from engines.drivetrain_presets import (  # noqa: E402 (drivetrain presets use firing_order_cylinders above)
+    example_i4_dual_mass_flywheel,
+    example_i6_viscous_damper,
+    mendes_2008_i6_diesel,
+)
+
 PRESETS: dict[str, Callable[[], Cranktrain]] = {
     "thesis-1cyl-nogas": thesis_1cyl_nogas,
     "thesis-2cyl-nogas": thesis_2cyl_nogas,
     "thesis-1cyl-gas": thesis_1cyl_gas,
     "thesis-2cyl-gas": thesis_2cyl_gas,
     "thesis-4cyl-gas": thesis_4cyl_gas,
+    "mendes-2008-i6-diesel": mendes_2008_i6_diesel,
+    "example-i6-viscous-damper": example_i6_viscous_damper,
+    "example-i4-dual-mass-flywheel": example_i4_dual_mass_flywheel,
 }
 DEFAULT_PRESET = "thesis-2cyl-gas"  # The example the app opens with.
 

@@ -15,11 +15,24 @@ from engines.description import fields as fd
 from engines.description.constants import (
     CYCLE_DEG,
     CYCLES,
+    DAMPING_RANGE,
     GAS_KINDS,
     LOAD_KINDS,
+    LOSS_FACTOR_RANGE,
     MAX_CYLINDERS,
     MAX_HARMONICS,
     MAX_SPEED_RPM,
+    SECTION_RANGE,
+)
+from engines.description.drivetrain import (
+    Damper,
+    DualMass,
+    FreeEndDisk,
+    PeakPressure,
+    PressureCurve,
+    check_drivetrain,
+    check_load_driveline,
+    check_scaled_gas,
 )
 from engines.description.errors import SpecError
 
@@ -111,10 +124,6 @@ class Masses:
         fd.validate(self)
 
 
-SECTION_RANGE = {"lo": 1.0, "hi": 1e12}  # Torsional stiffness of one shaft section [Nm/rad].
-DAMPING_RANGE = {"lo": 0.0, "hi": 1e9}  # Viscous damping coefficients [Nm s/rad].
-
-
 @dataclass(frozen=True)
 class Crankshaft:
     """Torsional properties of the crankshaft.
@@ -133,6 +142,12 @@ class Crankshaft:
     absolute_damping_nms_per_rad: tuple[float, ...] = fd.numbers(
         (0.0,), **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad", label="Absolute damping", per="crank",
         help="one per crank (to ground), or one for all")
+    crank_inertias_kgm2: tuple[float, ...] | None = fd.numbers(
+        None, lo=0, hi=100, lo_open=True, unit="kg m^2", display="kgm2", label="Crank inertias", per="crank",
+        scalar=False, nullable=True, help="one per crank, overriding masses.crank_inertia_kgm2; blank: that for all")
+    loss_factor: tuple[float, ...] = fd.numbers(
+        (0.0,), **LOSS_FACTOR_RANGE, label="Loss factor", per="section",
+        help="hysteretic damping per section: loss_factor x stiffness / excitation frequency; or one for all")
 
     def __post_init__(self):
         fd.validate(self)
@@ -140,6 +155,8 @@ class Crankshaft:
     def expanded(self, n_cranks: int) -> "Crankshaft":
         """The same crankshaft with every list at full length for ``n_cranks`` cranks."""
         return Crankshaft(
+            crank_inertias_kgm2=self.crank_inertias_kgm2,
+            loss_factor=_expand("loss_factor", self.loss_factor, n_cranks - 1),
             stiffness_nm_per_rad=_expand("stiffness_nm_per_rad", self.stiffness_nm_per_rad, n_cranks - 1),
             relative_damping_nms_per_rad=_expand(
                 "relative_damping_nms_per_rad", self.relative_damping_nms_per_rad, n_cranks - 1),
@@ -166,6 +183,10 @@ class Flywheel:
     stiffness_nm_per_rad: float | None = fd.number(
         None, **SECTION_RANGE, unit="Nm/rad", display="knm_rad", nullable=True,
         label="Flywheel shaft stiffness", help="blank: the flywheel is lumped onto crank 1")
+    loss_factor: float = fd.number(0.0, **LOSS_FACTOR_RANGE, label="Flywheel shaft loss factor",
+                                   help="hysteretic damping of the flywheel shaft (with its stiffness only)")
+    dual_mass: DualMass | None = fd.nested(DualMass, nullable=True, label="Dual-mass flywheel",
+                                           help="blank: a rigid flywheel; else the load acts on the secondary")
 
     def __post_init__(self):
         fd.validate(self)
@@ -182,9 +203,19 @@ class Load:
     coefficient_nms_per_rad: float | None = fd.number(
         None, lo=0, hi=1e6, unit="Nm s/rad", display="nms_rad", nullable=True, only_when=("kind", ("damping",)),
         label="Load coefficient", help="load moment per crank angular velocity")
+    inertia_kgm2: float | None = fd.number(None, lo=0, hi=1e6, lo_open=True, unit="kg m^2", display="kgm2",
+                                           nullable=True, label="Driveline inertia",
+                                           help="blank: no driveline; else the load acts on it")
+    stiffness_nm_per_rad: float | None = fd.number(None, **SECTION_RANGE, unit="Nm/rad", display="knm_rad",
+                                                   nullable=True, label="Driveline stiffness",
+                                                   help="clutch/shaft between the flywheel (or secondary) and it")
+    damping_nms_per_rad: float | None = fd.number(None, **DAMPING_RANGE, unit="Nm s/rad", display="nms_rad",
+                                                  nullable=True, label="Driveline damping",
+                                                  help="parallel to the driveline stiffness")
 
     def __post_init__(self):
         fd.validate(self)
+        check_load_driveline(self)
 
 
 @dataclass(frozen=True)
@@ -236,9 +267,14 @@ class Gas:
                                              label="Crankcase pressure")
     tables: tuple[PressureTable, ...] = fd.nested_list(PressureTable, default=(), max_length=100,
                                                        label="Pressure tables", help="one per speed")
+    base_curve: PressureCurve | None = fd.nested(PressureCurve, nullable=True, label="Base pressure curve",
+                                                 help="kind 'scaled': the curve scaled to each speed's peak")
+    peaks: tuple[PeakPressure, ...] = fd.nested_list(PeakPressure, default=(), max_length=100,
+                                                     label="Peak pressures", help="kind 'scaled': one per speed")
 
     def __post_init__(self):
         fd.validate(self)
+        check_scaled_gas(self)
         if self.kind == "table" and not self.tables:
             raise SpecError("tables", "needs at least one table when kind is 'table'")
         if self.kind != "table" and self.tables:
@@ -265,6 +301,10 @@ class Cranktrain:
     flywheel: Flywheel = fd.nested(Flywheel, label="Flywheel")
     load: Load = fd.nested(Load, label="Load")
     gas: Gas = fd.nested(Gas, label="Gas pressure")
+    free_end: tuple[FreeEndDisk, ...] = fd.nested_list(FreeEndDisk, default=(), max_length=20, label="Free end",
+                                                       help="disks outward from the crank farthest from the flywheel")
+    dampers: tuple[Damper, ...] = fd.nested_list(Damper, default=(), max_length=10, label="Dampers",
+                                                 help="torsional vibration dampers")
 
     def __post_init__(self):
         fd.validate(self)
@@ -282,6 +322,7 @@ class Cranktrain:
             _set(self, "crankshaft", self.crankshaft.expanded(len(self.cylinders)))
         except SpecError as err:
             raise err.prefixed("crankshaft") from None
+        check_drivetrain(self)
         for j, table in enumerate(self.gas.tables):
             try:
                 table.check_covers(self.cycle_deg)

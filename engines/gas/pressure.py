@@ -269,6 +269,14 @@ def _fitted(gas: Gas, cycle: str) -> tuple[tuple[float, ...], tuple[GasCurve, ..
     return tuple(tables[j].speed_rpm for j in order), padded
 
 
+@functools.lru_cache(maxsize=64)
+def _fitted_base(gas: Gas, cycle: str) -> tuple[GasCurve, float]:
+    """The fitted base curve of a ``scaled`` source and the largest pressure of its samples (what is scaled
+    to each speed's peak pressure)."""
+    curve = _fit_checked(gas.base_curve.table(1.0), CYCLE_DEG[cycle], gas.harmonics, "base_curve")
+    return curve, max(gas.base_curve.pressure_pa)
+
+
 @functools.lru_cache(maxsize=CURVE_CACHE_SIZE)
 def gas_curve(gas: Gas, cycle: str, speed_rpm: float) -> GasCurve:
     """The pressure curve of a gas source for a cylinder of the given cycle at a speed (cached).
@@ -279,6 +287,9 @@ def gas_curve(gas: Gas, cycle: str, speed_rpm: float) -> GasCurve:
       to [-180, 180): expansion, blowdown and, after BDC, the four-stroke compression stroke, with a
       smooth blend of the two within SCAVENGE_DEG of BDC (see ``_two_stroke_window``).
     - kind ``table``: the user's tables (angles over the cylinder's own cycle).
+    - kind ``scaled``: the base curve times ``peak(speed) / max(base samples)``, the peak pressure
+      interpolated linearly between the given speeds (nearest outside them): a published engine case's
+      single curve scaled by its peak pressure at each speed (the whole absolute pressure is scaled).
 
     Several speeds: the fitted coefficients are interpolated linearly between the neighbouring
     table speeds; outside the range of speeds the nearest table is used; a single table is used
@@ -289,6 +300,12 @@ def gas_curve(gas: Gas, cycle: str, speed_rpm: float) -> GasCurve:
     cycle_deg = CYCLE_DEG[cycle]
     if gas.kind == "none":
         return GasCurve(cycle_deg, gas.crankcase_pressure_pa, np.zeros(0), np.zeros(0))
+    if gas.kind == "scaled":
+        base, top = _fitted_base(gas, cycle)
+        speeds = [p.speed_rpm for p in sorted(gas.peaks, key=lambda p: p.speed_rpm)]
+        peaks = [p.peak_pressure_pa for p in sorted(gas.peaks, key=lambda p: p.speed_rpm)]
+        factor = float(np.interp(speed, speeds, peaks)) / top
+        return GasCurve(cycle_deg, factor * base.mean_pa, factor * base.cos_pa, factor * base.sin_pa)
     speeds, curves = _fitted(gas, cycle)
     j = int(np.searchsorted(speeds, speed))
     if j == 0 or j == len(speeds):

@@ -32,9 +32,8 @@ import numpy as np
 import scipy.linalg
 
 from engines.core import loads
-from engines.description.constants import INERTIA_MODELS
+from engines.description.constants import INERTIA_MODELS  # noqa: F401 (re-exported: the table of the docstring)
 from engines.description.cranktrain import Cranktrain
-from engines.kinetostatic.kinematics import slider_crank
 
 RIGID_BODY_TOL = 1e-8  # An undamped eigenvalue w^2 below this fraction of the largest is a rigid-body mode.
 OSCILLATORY_TOL = 1e-9  # A damped eigenvalue with |Im| below this fraction of the largest |lambda| is real.
@@ -46,36 +45,40 @@ MEAN_INERTIA_POINTS = 720  # Crank angles per revolution for the exact mean iner
 
 
 def crank_inertia_kgm2(spec: Cranktrain, inertia_model: str = "frahme") -> float:
-    """Constant equivalent inertia of one crank [kg m^2] for ``inertia_model`` (see the module table)."""
-    if inertia_model not in INERTIA_MODELS:
-        raise ValueError(f"inertia_model must be one of {INERTIA_MODELS}, got {inertia_model!r}")
-    g = spec.geometry
-    j = spec.masses.crank_inertia_kgm2
-    r = g.crank_radius_m
-    if inertia_model == "crank_only":
-        return j
-    if inertia_model == "frahme":
-        return j + r * r * (spec.rotating_mass_kg + 0.5 * spec.oscillating_mass_kg)
-    theta = np.arange(MEAN_INERTIA_POINTS) * (2.0 * np.pi / MEAN_INERTIA_POINTS)
-    du = slider_crank(theta, r, g.rod_length_m, g.pin_offset_m).du
-    return j + r * r * spec.rotating_mass_kg + spec.oscillating_mass_kg * float(np.mean(du * du))
+    """Constant equivalent inertia of one crank [kg m^2] for ``inertia_model`` (see the module table), from
+    ``masses.crank_inertia_kgm2`` (``crankshaft.crank_inertias_kgm2`` overrides it per crank in the model)."""
+    from engines.torsion.assembly import slider_crank_inertia_kgm2  # noqa: PLC0415 (assembly imports this module)
+
+    return spec.masses.crank_inertia_kgm2 + slider_crank_inertia_kgm2(spec, inertia_model)
 
 
 @dataclass(frozen=True, eq=False)
 class TorsionModel:
-    """A chain of ``n`` inertias joined by ``n - 1`` sections; the matrices of ``M phi'' + C phi' + K phi = eps``.
+    """A tree of ``n`` inertias joined by ``n - 1`` sections; the matrices of ``M phi'' + C phi' + K phi = eps``.
+
+    The first ``n_main`` inertias form the main line (load side first, section s joins s and s + 1); the
+    others are branches (damper rings), each joined to its hub on the main line by one section. Section s
+    joins ``section_ends[s] = (a, b)``, a on the load side, and carries ``T_s = k_s (1 + i eta_s) (x_b - x_a)
+    + i w b_s (x_b - x_a)`` at frequency w: the loss factor ``eta`` is hysteretic damping, exact at every
+    frequency (``c = eta k / w``).
 
     Attributes
     ----------
-    inertia_kgm2 : (n,) inertia of every degree of freedom, load side first
-    stiffness_nm_per_rad : (n - 1,) section stiffnesses
+    inertia_kgm2 : (n,) inertia of every degree of freedom, load side first, branch rings last
+    stiffness_nm_per_rad : (n - 1,) section stiffnesses (main-line sections first)
     relative_damping_nms_per_rad : (n - 1,) section (relative) dampers
     absolute_damping_nms_per_rad : (n,) dampers to the block (the linearised damping load included)
     crank_dof : (n_cyl,) index of every crank's inertia in the chain
     crank_sections : (n_cyl - 1,) index of every crankshaft section (crank k to k + 1) among the sections
     flywheel_dof : index of a separate flywheel inertia, or None when it is lumped onto crank 1
-    load_dof : the inertia that carries the load (crank 1)
+    load_dof : the inertia that carries the load (crank 1 unless a dual-mass flywheel or a driveline)
     names : (n,) label of every degree of freedom
+    loss_factor : (n - 1,) hysteretic loss factor of every section (default 0)
+    section_ends : (n - 1, 2) the inertias each section joins, load side first (default: a chain)
+    section_names : (n - 1,) ``"<load side>-<far side>"``
+    output_sections : the order in which results list the sections: the crankshaft sections first (so that
+        index k is "crank k+1-crank k+2" as before), then the others along the chain
+    notes : warnings of the model building (e.g. a linearised dual-mass flywheel)
     """
 
     inertia_kgm2: np.ndarray
@@ -87,6 +90,31 @@ class TorsionModel:
     flywheel_dof: int | None
     load_dof: int
     names: tuple[str, ...]
+    loss_factor: np.ndarray | None = None
+    section_ends: np.ndarray | None = None
+    section_names: tuple[str, ...] = ()
+    output_sections: np.ndarray | None = None
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        n = len(self.inertia_kgm2)
+        if self.loss_factor is None:
+            object.__setattr__(self, "loss_factor", np.zeros(n - 1))
+        if self.section_ends is None:
+            object.__setattr__(self, "section_ends", np.column_stack([np.arange(n - 1), np.arange(1, n)]))
+        ends = np.asarray(self.section_ends, dtype=int).reshape(-1, 2)
+        object.__setattr__(self, "section_ends", ends)
+        main = np.flatnonzero(ends[:, 1] != ends[:, 0] + 1)
+        n_main = n if main.size == 0 else int(ends[main[0], 1])
+        if np.any(ends[:n_main - 1, 1] != np.arange(1, n_main)) or np.any(ends[n_main - 1:, 1] < n_main) or np.any(
+                ends[n_main - 1:, 0] >= n_main):
+            raise ValueError("sections must form a main line (s, s + 1) followed by branches (hub, ring)")
+        object.__setattr__(self, "n_main", n_main)
+        if not self.section_names:
+            object.__setattr__(self, "section_names", tuple(f"{self.names[a]}-{self.names[b]}" for a, b in ends))
+        if self.output_sections is None:
+            rest = [s for s in range(n - 1) if s not in set(self.crank_sections.tolist())]
+            object.__setattr__(self, "output_sections", np.array([*self.crank_sections.tolist(), *rest], dtype=int))
 
     @property
     def n_dof(self) -> int:
@@ -96,20 +124,35 @@ class TorsionModel:
     def n_sections(self) -> int:
         return self.n_dof - 1
 
+    @property
+    def has_loss_factor(self) -> bool:
+        return bool(np.any(self.loss_factor))
+
     def M(self) -> np.ndarray:  # noqa: N802 (the matrix names of eq. 22)
         """Diagonal inertia matrix [kg m^2], (n, n)."""
         return np.diag(self.inertia_kgm2)
 
     def K(self) -> np.ndarray:  # noqa: N802
-        """Tridiagonal stiffness matrix [Nm/rad], (n, n); singular (the rigid-body mode)."""
-        return _chain_matrix(self.stiffness_nm_per_rad, np.zeros(self.n_dof))
+        """Stiffness matrix [Nm/rad], (n, n) (tridiagonal without branches); singular (the rigid-body mode)."""
+        return _tree_matrix(self.section_ends, self.stiffness_nm_per_rad, np.zeros(self.n_dof))
 
     def C(self) -> np.ndarray:  # noqa: N802
-        """Damping matrix [Nm s/rad], (n, n): relative dampers on the sections, absolute ones on the diagonal."""
-        return _chain_matrix(self.relative_damping_nms_per_rad, self.absolute_damping_nms_per_rad)
+        """Viscous damping matrix [Nm s/rad], (n, n): relative dampers on the sections, absolute ones on the
+        diagonal (the loss factors are not in it: see :meth:`C_at`)."""
+        return _tree_matrix(self.section_ends, self.relative_damping_nms_per_rad, self.absolute_damping_nms_per_rad)
+
+    def C_at(self, omega_rad_s: float) -> np.ndarray:  # noqa: N802
+        """Damping matrix at one frequency [Nm s/rad]: :meth:`C` plus ``eta_s k_s / w`` on every section."""
+        hysteretic = self.loss_factor * self.stiffness_nm_per_rad / float(omega_rad_s)
+        return self.C() + _tree_matrix(self.section_ends, hysteretic, np.zeros(self.n_dof))
+
+    def section_impedance(self, omega_rad_s) -> np.ndarray:
+        """``k_s (1 + i eta_s) + i w b_s`` [Nm/rad], (..., n - 1), at frequencies (...) (w > 0)."""
+        w = np.asarray(omega_rad_s, dtype=float)[..., None]
+        return self.stiffness_nm_per_rad * (1.0 + 1j * self.loss_factor) + 1j * w * self.relative_damping_nms_per_rad
 
     def solve(self, omega_rad_s: np.ndarray, force: np.ndarray) -> np.ndarray:
-        """Complex amplitudes ``x`` of ``(K + i w C - w^2 M) x = force`` for a batch of frequencies.
+        """Complex amplitudes ``x`` of ``(K (1 + i eta) + i w C - w^2 M) x = force`` for a batch of frequencies.
 
         Parameters
         ----------
@@ -126,62 +169,104 @@ class TorsionModel:
     def solve_dof_first(self, omega_rad_s: np.ndarray, force: np.ndarray) -> np.ndarray:
         """:meth:`solve` with the inertia axis first: ``omega`` (B,), ``force`` (n, B) -> (n, B).
 
-        The chain is tridiagonal, so the batch is solved by a vectorised Thomas sweep on contiguous rows;
-        entries whose pivots become tiny (undamped resonance of a sub-chain) are solved again by the
-        batched dense LU with partial pivoting.
+        The main line is tridiagonal and every branch ring is condensed onto its hub (its dynamic stiffness
+        ``z (-w^2 J_r) / (z - w^2 J_r)``, ``z`` the section's impedance), so the batch is solved by a
+        vectorised Thomas sweep on contiguous rows; entries whose pivots become tiny (undamped resonance of a
+        sub-chain) are solved again by the batched dense LU with partial pivoting.
         """
         w = np.asarray(omega_rad_s, dtype=float)
         force = np.asarray(force, dtype=complex)
         x = np.empty(force.shape, dtype=complex)
-        k_diag, c_diag = self.K().diagonal()[:, None], self.C().diagonal()[:, None]
         for start in range(0, max(w.size, 1), SOLVE_CHUNK):
             part = slice(start, start + SOLVE_CHUNK)
-            x[:, part] = self._solve_block(w[part], force[:, part], k_diag, c_diag)
+            x[:, part] = self._solve_block(w[part], force[:, part])
         return x
 
-    def _solve_block(self, w, force, k_diag, c_diag) -> np.ndarray:
-        diag = (k_diag - self.inertia_kgm2[:, None] * w * w) + 1j * (c_diag * w)
-        off = -(self.stiffness_nm_per_rad[:, None] + 1j * (self.relative_damping_nms_per_rad[:, None] * w))
-        x, bad = _thomas(diag, off, force)
+    def _solve_block(self, w, force) -> np.ndarray:
+        nm = self.n_main
+        z = self.stiffness_nm_per_rad[:, None] * (1.0 + 1j * self.loss_factor[:, None]) + 1j * (
+            self.relative_damping_nms_per_rad[:, None] * w)  # (n - 1, B)
+        diag = (-self.inertia_kgm2[:, None] * w * w) + 1j * (self.absolute_damping_nms_per_rad[:, None] * w)
+        diag = diag.astype(complex)
+        np.add.at(diag, self.section_ends[:, 0], z)
+        np.add.at(diag, self.section_ends[:, 1], z)
+        rhs = force[:nm].copy()
+        bad = np.zeros(w.shape, dtype=bool)
+        rings = range(nm - 1, self.n_sections)
+        for s in rings:  # condense the branch rings onto their hubs
+            hub, ring = self.section_ends[s]
+            d = diag[ring]
+            small = np.abs(d) < PIVOT_TOL * np.abs(z[s]).clip(1e-300)
+            bad |= small
+            d = np.where(small, 1.0, d)
+            diag[hub] -= z[s] * z[s] / d
+            rhs[hub] += z[s] * force[ring] / d
+        x = np.empty(force.shape, dtype=complex)
+        x[:nm], bad_main = _thomas(diag[:nm], -z[:nm - 1], rhs)
+        bad |= bad_main
+        for s in rings:
+            hub, ring = self.section_ends[s]
+            x[ring] = (force[ring] + z[s] * x[hub]) / np.where(bad, 1.0, diag[ring])
         if np.any(bad):
             wb = w[bad][:, None, None]
-            a = self.K() + 1j * wb * self.C() - wb**2 * self.M()
+            k_complex = _tree_matrix(self.section_ends, self.stiffness_nm_per_rad * (1.0 + 1j * self.loss_factor),
+                                     np.zeros(self.n_dof))
+            a = k_complex + 1j * wb * self.C() - wb**2 * self.M()
             try:
                 x[:, bad] = np.linalg.solve(a, force[:, bad].T[..., None])[..., 0].T
             except np.linalg.LinAlgError:  # undamped and exactly at a natural frequency: no steady state
                 x[:, bad] = np.nan
         return x
 
+    def twist(self, x: np.ndarray) -> np.ndarray:
+        """``x_b - x_a`` of every section, (..., n - 1), of amplitudes (..., n)."""
+        return x[..., self.section_ends[:, 1]] - x[..., self.section_ends[:, 0]]
+
     def section_moments(self, omega_rad_s: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """Complex section moments ``(c_s + i w b_s)(x_{s+1} - x_s)`` [Nm], (..., n - 1), of amplitudes (..., n)."""
-        w = np.asarray(omega_rad_s, dtype=float)[..., None]
-        return (self.stiffness_nm_per_rad + 1j * w * self.relative_damping_nms_per_rad) * np.diff(x, axis=-1)
+        """Complex section moments ``(k_s (1 + i eta_s) + i w b_s)(x_b - x_a)`` [Nm], (..., n - 1)."""
+        return self.section_impedance(omega_rad_s) * self.twist(x)
 
     def static_section_moments(self, mean_moment_nm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Order-0 section moments [Nm], (..., n - 1), and the rigid-body acceleration [rad/s^2], (...).
 
         ``mean_moment_nm`` (..., n) is the constant moment on every inertia (the mean crank moments and the
         load). The rigid-body mode makes ``K`` singular, so the static problem is solved by equilibrium of
-        the part of the chain beyond each section, d'Alembert moments ``-J_j alpha`` included:
-        ``T_s = sum_{j > s} (m_j - J_j alpha)``, ``alpha = sum m / sum J`` (0 when the load balances).
+        the part of the tree beyond each section, d'Alembert moments ``-J_j alpha`` included:
+        ``T_s = sum_{j beyond s} (m_j - J_j alpha)``, ``alpha = sum m / sum J`` (0 when the load balances).
         Absolute dampers act on the vibration only: their drag ``d w`` is not part of the static moments.
         """
         m = np.asarray(mean_moment_nm, dtype=float)
         alpha = m.sum(axis=-1) / self.inertia_kgm2.sum()
         net = m - self.inertia_kgm2 * np.asarray(alpha)[..., None]
-        beyond = np.flip(np.cumsum(np.flip(net, axis=-1), axis=-1), axis=-1)
-        return beyond[..., 1:], alpha
+        nm = self.n_main
+        main = net[..., :nm].copy()
+        out = np.empty(net.shape[:-1] + (self.n_sections,))
+        for s in range(nm - 1, self.n_sections):
+            hub, ring = self.section_ends[s]
+            main[..., hub] += net[..., ring]
+            out[..., s] = net[..., ring]
+        beyond = np.flip(np.cumsum(np.flip(main, axis=-1), axis=-1), axis=-1)
+        out[..., :nm - 1] = beyond[..., 1:]
+        return out, alpha
+
+    def static_deflection(self, static_moments: np.ndarray) -> np.ndarray:
+        """Deflections (n, ...) from static section moments (n - 1, ...), the first inertia at 0 (a section
+        without stiffness, a viscous ring, carries no static twist)."""
+        x = np.zeros((self.n_dof,) + static_moments.shape[1:])
+        k = self.stiffness_nm_per_rad
+        for s, (a, b) in enumerate(self.section_ends):
+            x[b] = x[a] + (static_moments[s] / k[s] if k[s] > 0.0 else 0.0)
+        return x
 
 
-def _chain_matrix(section: np.ndarray, ground: np.ndarray) -> np.ndarray:
-    n = len(ground)
-    a = np.diag(np.asarray(ground, dtype=float))
-    for s, v in enumerate(section):
-        a[s, s] += v
-        a[s + 1, s + 1] += v
-        a[s, s + 1] -= v
-        a[s + 1, s] -= v
-    return a.reshape(n, n)
+def _tree_matrix(ends: np.ndarray, section: np.ndarray, ground: np.ndarray) -> np.ndarray:
+    a = np.diag(np.asarray(ground, dtype=complex if np.iscomplexobj(section) else float))
+    for (i, j), v in zip(ends, section, strict=True):
+        a[i, i] += v
+        a[j, j] += v
+        a[i, j] -= v
+        a[j, i] -= v
+    return a
 
 
 def _thomas(diag: np.ndarray, off: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -211,38 +296,10 @@ def _thomas(diag: np.ndarray, off: np.ndarray, rhs: np.ndarray) -> tuple[np.ndar
 
 
 def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> TorsionModel:
-    """The equivalent torsional chain of a cranktrain.
+    """The equivalent torsional model of the whole drivetrain (:func:`engines.torsion.assembly.equivalent_model`)."""
+    from engines.torsion.assembly import equivalent_model as build  # noqa: PLC0415 (assembly imports this module)
 
-    The flywheel is lumped onto crank 1, or is its own inertia behind a section of
-    ``Flywheel.stiffness_nm_per_rad`` (no relative damper on that section). A load of kind ``damping``
-    (``M_L = b w``) is linearised about the nominal speed: its mean ``b w`` is a constant load, its
-    fluctuating part an absolute damper ``b`` on crank 1 (added to the crankshaft's absolute damper there).
-    """
-    n_cyl = spec.n_cylinders
-    shaft = spec.crankshaft
-    j_crank = crank_inertia_kgm2(spec, inertia_model)
-    crank_j = np.full(n_cyl, j_crank)
-    absolute = np.array(shaft.absolute_damping_nms_per_rad, dtype=float)
-    absolute[0] += loads.damping_nms_per_rad(spec.load)
-    stiff = np.array(shaft.stiffness_nm_per_rad, dtype=float)
-    rel = np.array(shaft.relative_damping_nms_per_rad, dtype=float)
-    crank_names = tuple(f"crank {k + 1}" for k in range(n_cyl))
-    fw = spec.flywheel
-    if fw.stiffness_nm_per_rad is None:
-        crank_j[0] += fw.inertia_kgm2
-        return TorsionModel(crank_j, stiff, rel, absolute, np.arange(n_cyl), np.arange(n_cyl - 1),
-                            None, 0, crank_names)
-    return TorsionModel(
-        inertia_kgm2=np.concatenate([[fw.inertia_kgm2], crank_j]),
-        stiffness_nm_per_rad=np.concatenate([[fw.stiffness_nm_per_rad], stiff]),
-        relative_damping_nms_per_rad=np.concatenate([[0.0], rel]),
-        absolute_damping_nms_per_rad=np.concatenate([[0.0], absolute]),
-        crank_dof=np.arange(1, n_cyl + 1),
-        crank_sections=np.arange(1, n_cyl),
-        flywheel_dof=0,
-        load_dof=1,
-        names=("flywheel", *crank_names),
-    )
+    return build(spec, inertia_model)
 
 
 @dataclass(frozen=True)
@@ -278,8 +335,22 @@ def _normalise(shapes: np.ndarray) -> np.ndarray:
     return shapes / peak[:, None]
 
 
+def _state_eigen(model: TorsionModel, k: np.ndarray, c: np.ndarray):
+    n = model.n_dof
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, n:] = np.eye(n)
+    m_inv = 1.0 / model.inertia_kgm2
+    a[n:, :n] = -m_inv[:, None] * k
+    a[n:, n:] = -m_inv[:, None] * c
+    return scipy.linalg.eig(a)
+
+
 def modes(model: TorsionModel) -> Modes:
-    """Undamped modes (``scipy.linalg.eigh(K, M)``) and damped complex modes (state-space eigenvalues)."""
+    """Undamped modes (``scipy.linalg.eigh(K, M)``) and damped complex modes (state-space eigenvalues).
+
+    With loss factors the damping is frequency dependent: mode j's damped eigenvalue is taken from the state
+    matrix with the damping at its own undamped natural frequency, ``C + eta K / w_j`` (:meth:`TorsionModel.C_at`).
+    """
     n = model.n_dof
     k, m, c = model.K(), model.M(), model.C()
     w2, vec = scipy.linalg.eigh(k, m)
@@ -288,17 +359,25 @@ def modes(model: TorsionModel) -> Modes:
     shapes = _normalise(vec.T)
     rigid_shape = shapes[np.argmax(rigid)] if rigid.any() else np.zeros(n)
     elastic = ~rigid
-    a = np.zeros((2 * n, 2 * n))
-    a[:n, n:] = np.eye(n)
-    m_inv = 1.0 / model.inertia_kgm2
-    a[n:, :n] = -m_inv[:, None] * k
-    a[n:, n:] = -m_inv[:, None] * c
-    lam, svec = scipy.linalg.eig(a)
-    big = max(np.abs(lam).max(), 1e-300)
-    keep = (lam.imag > OSCILLATORY_TOL * big) & (np.abs(lam) > RIGID_LAMBDA_TOL * big)
-    order = np.argsort(np.abs(lam[keep]))
-    lam_osc = lam[keep][order]
-    damped_shapes = _normalise(svec[:n, keep][:, order].T) if lam_osc.size else np.zeros((0, n), complex)
+    if model.has_loss_factor:
+        picked, picked_vec = [], []
+        for wj in np.sqrt(w2[elastic]):
+            lam, svec = _state_eigen(model, k, model.C_at(wj))
+            j = int(np.argmin(np.abs(lam - 1j * wj)))
+            if lam[j].imag > 0.0:
+                picked.append(lam[j])
+                picked_vec.append(svec[:n, j])
+        order = np.argsort(np.abs(picked))
+        lam_osc = np.array(picked, dtype=complex)[order]
+        damped_shapes = _normalise(np.array(picked_vec).reshape(-1, n)[order]) if lam_osc.size else np.zeros(
+            (0, n), complex)
+    else:
+        lam, svec = _state_eigen(model, k, c)
+        big = max(np.abs(lam).max(), 1e-300)
+        keep = (lam.imag > OSCILLATORY_TOL * big) & (np.abs(lam) > RIGID_LAMBDA_TOL * big)
+        order = np.argsort(np.abs(lam[keep]))
+        lam_osc = lam[keep][order]
+        damped_shapes = _normalise(svec[:n, keep][:, order].T) if lam_osc.size else np.zeros((0, n), complex)
     return Modes(
         natural_frequencies_hz=np.sqrt(w2[elastic]) / (2.0 * np.pi),
         mode_shapes=shapes[elastic],
@@ -356,7 +435,7 @@ class Response:
 
     deflection : (n, S, H + 1) deflection of every inertia [rad] (order 0: static, the first inertia at 0)
     section_moment : (n - 1, S, H + 1) section moments [Nm]
-    twist : (n - 1, S, H + 1) ``phi_{s+1} - phi_s`` [rad]
+    twist : (n - 1, S, H + 1) ``phi_b - phi_a`` of every section [rad]
     harmonic_omega_rad_s : (S, H + 1) circular frequency of every harmonic
     acceleration_rad_s2 : (S,) rigid-body acceleration left by an unbalanced load (0 in steady state)
     """
@@ -397,15 +476,16 @@ def forced_response(model: TorsionModel, cycle_omega_rad_s, crank_spectrum: np.n
     force[model.crank_dof] = np.moveaxis(eps[:, :, 1:], 1, 0)
     x = np.zeros((n, n_speed, h1), dtype=complex)
     x[:, :, 1:] = model.solve_dof_first(w_n[:, 1:].reshape(-1), force.reshape(n, -1)).reshape(n, n_speed, h1 - 1)
-    mean = eps[:, :, 0].real.copy()
-    if model.flywheel_dof is not None:
-        mean = np.insert(mean, model.flywheel_dof, 0.0, axis=1)
+    mean = np.zeros((n_speed, n))
+    mean[:, model.crank_dof] = eps[:, :, 0].real
     mean[:, model.load_dof] -= np.broadcast_to(np.asarray(load_nm, dtype=float), (n_speed,))
     static, alpha = model.static_section_moments(mean)
     if static_moments and n > 1:
-        x[1:, :, 0] = np.cumsum(static.T / model.stiffness_nm_per_rad[:, None], axis=0)
-    twist = x[1:] - x[:-1]
+        x[:, :, 0] = model.static_deflection(static.T)
+    a, b = model.section_ends[:, 0], model.section_ends[:, 1]
+    twist = x[b] - x[a]
     moments = twist * model.stiffness_nm_per_rad[:, None, None]
-    moments[:, :, 1:] += twist[:, :, 1:] * (1j * w_n[:, 1:]) * model.relative_damping_nms_per_rad[:, None, None]
+    moments[:, :, 1:] += twist[:, :, 1:] * ((1j * w_n[:, 1:]) * model.relative_damping_nms_per_rad[:, None, None]
+                                            + 1j * (model.stiffness_nm_per_rad * model.loss_factor)[:, None, None])
     return Response(deflection=x, section_moment=moments, twist=twist, harmonic_omega_rad_s=w_n,
                     acceleration_rad_s2=alpha)

@@ -16,7 +16,13 @@ Result names (the contract):
   ``section_moment_amplitude_nm`` (half peak-to-peak), ``twist_mean_rad``, ``twist_amplitude_rad``
   (lists per crankshaft section), ``dominant_orders`` (per section: the largest orders,
   ``[{"order", "amplitude_nm"}]``), ``inertias_kgm2``, ``load_moment_nm``, ``shaft_acceleration_rad_s2``.
-- series ``shaft_deg``, ``section_moment_nm`` and ``twist_rad`` (one array per crankshaft section),
+- ``element_names`` (= ``dof_names``: cranks, free-end disks, damper rings, flywheel primary/secondary,
+  load) and ``section_names`` (``"flywheel-crank 1"``, ``"crank 1-crank 2"``, ``"gear train-pulley"``): every
+  section-indexed output lists the crankshaft sections first (index k is crank k+1 to crank k+2, as without
+  drivetrain elements), then the other sections along the chain (flywheel, dual-mass flywheel, driveline,
+  free end, damper rings); with loss factors ``loss_factor_model``, with a dual-mass flywheel
+  ``dual_mass_linearisation`` (and a warning that it is linearised).
+- series ``shaft_deg``, ``section_moment_nm`` and ``twist_rad`` (one array per section, in that order),
   ``omega_rad_s`` (speed of crank 1), ``crank_speed_rad_s`` (one array per crank); with a separate
   flywheel also ``flywheel_section_moment_nm`` and ``flywheel_speed_rad_s``.
 - cylinders: ``crank_moment_nm`` (the excitation) and ``deflection_rad`` of every crank.
@@ -33,6 +39,7 @@ from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg
+from engines.torsion.assembly import dual_mass_operating_point
 from engines.torsion.chain import (
     INERTIA_MODELS,
     cycle_spectrum,
@@ -45,6 +52,8 @@ from engines.torsion.chain import (
 
 DOMINANT_COUNT = 5  # Orders reported per section in dominant_orders.
 BALANCE_TOL = 1e-4  # Relative unbalance of load and mean moments above which a warning is issued.
+LOSS_FACTOR_RULE = ("hysteretic, exact per harmonic: c = loss_factor * k / (n Omega), i.e. the section stiffness is"
+                    " k (1 + i loss_factor)")  # What the frequency model does with a loss factor.
 
 
 def resolve_inertia_model(frahme: bool, inertia_model: str | None) -> str:
@@ -115,6 +124,17 @@ def unbalance_warning(load_nm: float, mean_total_nm: float, alpha: float) -> lis
             " periodic response is taken about the nominal speed"]
 
 
+def drivetrain_scalars(spec: Cranktrain, model) -> dict:
+    """Scalars of the drivetrain elements (issue 14): the loss-factor rule, the DMF linearisation."""
+    out = {}
+    if model.has_loss_factor:
+        out["loss_factor_model"] = LOSS_FACTOR_RULE
+    point = dual_mass_operating_point(spec)
+    if point is not None:
+        out["dual_mass_linearisation"] = point
+    return out
+
+
 def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, progress=None) -> ModelResult:
     """Forced torsional response at ``spec.speed_rpm``; returns a :class:`~engines.core.results.ModelResult`."""
     options = options or FrequencyOptions()
@@ -134,7 +154,7 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
     resp = forced_response(model, cycle_omega, eps, load, static_moments=include)
     md = modes(model)
 
-    sec = model.crank_sections
+    sec = model.output_sections
     moment_series = synthesise(resp.section_moment[:, 0], samples)
     twist_series = synthesise(resp.twist[:, 0], samples)
     speed_series = spec.omega_rad_s + synthesise(resp.velocity[:, 0], samples)
@@ -149,6 +169,8 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         "inertia_model": inertia_model,
         "static_moments": options.static_moments,
         "dof_names": list(model.names),
+        "element_names": list(model.names),
+        "section_names": [model.section_names[s] for s in sec],
         "inertias_kgm2": model.inertia_kgm2.tolist(),
         "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
         "mode_shapes": md.mode_shapes.tolist(),
@@ -176,7 +198,8 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         series["flywheel_speed_rad_s"] = speed_series[model.flywheel_dof]
     cylinders = [{"crank_moment_nm": moments[k], "deflection_rad": deflection_series[d]}
                  for k, d in enumerate(model.crank_dof)]
-    warnings = unbalance_warning(load, float(eps[:, 0].real.sum()), alpha)
+    warnings = [*model.notes, *unbalance_warning(load, float(eps[:, 0].real.sum()), alpha)]
+    scalars.update(drivetrain_scalars(spec, model))
     if len(md.damping_ratios) != len(md.natural_frequencies_hz):
         warnings.append(f"{len(md.natural_frequencies_hz) - len(md.damping_ratios)} mode(s) are overdamped:"
                         " damping_ratios lists the oscillatory modes only")

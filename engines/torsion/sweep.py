@@ -47,7 +47,7 @@ from engines.kinetostatic.forces import crank_angles_rad
 from engines.kinetostatic.kinematics import slider_crank
 from engines.kinetostatic.model import shaft_grid_deg
 from engines.torsion.chain import cycle_spectrum, equivalent_model, forced_response, load_moment_nm, modes, synthesise
-from engines.torsion.response import check_harmonics, order_of_harmonic, resolve_inertia_model
+from engines.torsion.response import check_harmonics, drivetrain_scalars, order_of_harmonic, resolve_inertia_model
 
 MAX_SPEEDS = 100000  # Most speeds one sweep computes.
 PEAK_OVERSAMPLING = 4  # Synthesis points per harmonic (at least) for the peak-to-peak values.
@@ -92,6 +92,8 @@ def gas_knot_speeds(spec: Cranktrain) -> np.ndarray:
     """Speeds [rpm] of the gas tables between which the gas curve is interpolated (empty without gas)."""
     if spec.gas.kind == "none":
         return np.zeros(0)
+    if spec.gas.kind == "scaled":  # the curve is linear in the peak pressure, interpolated between peaks
+        return np.array(sorted(p.speed_rpm for p in spec.gas.peaks))
     tables = default_tables() if spec.gas.kind == "default" else spec.gas.tables
     return np.array(sorted(t.speed_rpm for t in tables))
 
@@ -187,7 +189,7 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
     order_amp = np.abs(resp.section_moment[:, :, 1:int(options.max_order / unit + 1e-9) + 1])  # (n_sec, S, orders)
     md = modes(model)
 
-    sec = model.crank_sections
+    sec = model.output_sections
     series = {
         "speed_rpm": speeds,
         "section_moment_amplitude_nm": [amplitude[s] for s in sec],
@@ -213,6 +215,8 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
         "inertia_model": inertia_model,
         "static_moments": options.static_moments,
         "dof_names": list(model.names),
+        "element_names": list(model.names),
+        "section_names": [model.section_names[s] for s in sec],
         "inertias_kgm2": model.inertia_kgm2.tolist(),
         "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
         "mode_shapes": md.mode_shapes.tolist(),
@@ -220,6 +224,8 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
         "orders": orders,
         "critical_speeds": critical,
     }
+    scalars.update(drivetrain_scalars(spec, model))
     if progress is not None:
         progress(1.0, "done")
-    return ModelResult(model="frequency-sweep", spec=spec, scalars=scalars, series=series)
+    return ModelResult(model="frequency-sweep", spec=spec, scalars=scalars, series=series,
+                       warnings=list(model.notes))

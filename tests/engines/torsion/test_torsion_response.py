@@ -131,8 +131,12 @@ def test_separate_flywheel_shaft_carries_no_mean_moment():
     result = run_frequency(spec)
     assert result.scalars["dof_names"] == ["flywheel", "crank 1", "crank 2"]
     assert result.scalars["flywheel_section_moment_mean_nm"] == pytest.approx(0.0, abs=1e-9)
-    assert_allclose(result.scalars["section_moment_mean_nm"], [mean_gas_moment_nm(spec)[1]], rtol=1e-9)
-    assert len(result.series["section_moment_nm"]) == 1 and "flywheel_speed_rad_s" in result.series
+    # The crankshaft sections come first (unchanged), the flywheel shaft is appended (issue 14: every section).
+    assert result.scalars["section_names"] == ["crank 1-crank 2", "flywheel-crank 1"]
+    assert_allclose(result.scalars["section_moment_mean_nm"], [mean_gas_moment_nm(spec)[1], 0.0], rtol=1e-9,
+                    atol=1e-9)
+    assert len(result.series["section_moment_nm"]) == 2 and "flywheel_speed_rad_s" in result.series
+    assert_allclose(result.series["section_moment_nm"][1], result.series["flywheel_section_moment_nm"])
     assert len(result.scalars["natural_frequencies_hz"]) == 2
 
 
