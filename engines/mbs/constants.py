@@ -55,8 +55,6 @@ LAW_SPEED = 1  # value = p0 - p1 * omega_i (moments only: speed-proportional, p1
 LAW_USER = 2  # value = user function f(t, q, v), evaluated outside the kernels
 LAW_RAMP = 3  # value = p0 + p2 * min(t, p3) - p1 * omega_i (moments only: a run-up drive)
 LAW_FOURIER = 4  # value = constant + Fourier series of a reference body's angle (kernels.fourier_law)
-LAW_NAMES = {"constant": LAW_CONSTANT, "speed": LAW_SPEED, "user": LAW_USER, "ramp": LAW_RAMP,
-             "fourier": LAW_FOURIER}
 LAW_INDEX_COLUMNS = 3  # Integer row of a law: (reference coordinate, first entry in the data table, harmonics).
 FOURIER_HEADER = 3  # Data-table entries before the coefficients: scale, phase, mean.
 

@@ -40,7 +40,6 @@ from .structure import Factorization, SingularSystemError, dense_lu
 
 NEWTON_MAXITER = 8  # Maximum Newton iterations in one attempt of a step.
 REFRESH_RATE = 0.3  # Refactorize at the next step if the contraction rate exceeded this.
-REFRESH_ITERATIONS = 4  # ... or if a step needed more iterations than this.
 DIVERGENCE_RATE = 0.9  # An increment ratio above this means the iteration does not contract.
 PROJECTION_TOL = 1e-12  # Constraint residual to which initial positions are projected [m, rad].
 PROJECTION_MAXITER = 20  # Gauss-Newton iterations of that projection.
