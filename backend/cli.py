@@ -100,10 +100,17 @@ def cmd_run(args) -> int:
         Path(args.out).write_text(text)
     else:
         sys.stdout.write(text)
+    print_warnings(result)
     if result["status"] != "succeeded":
         print(f"cranksim: {result['model']} {result['status']}: {result['message']}", file=sys.stderr)
         return EXIT_FAILED
     return 0
+
+
+def print_warnings(result: dict) -> None:
+    """Every warning of a result on stderr, one line each (also when stdout holds the JSON or CSV)."""
+    for warning in result.get("warnings", []):
+        print(f"cranksim: warning: {warning}", file=sys.stderr)
 
 
 def cmd_study(args) -> int:
@@ -134,6 +141,7 @@ def cmd_report(args) -> int:
     result = run_model("compare", spec, options).to_dict()
     Path(args.out).write_text(render_report(result, settings=options or None), encoding="utf-8")
     print(f"cranksim: wrote {args.out}", file=sys.stderr)
+    print_warnings(result)
     if result["status"] != "succeeded":
         print(f"cranksim: compare {result['status']}: {result['message']}", file=sys.stderr)
         return EXIT_FAILED

@@ -40,10 +40,10 @@ from pathlib import Path
 
 import numpy as np
 
-from engines.core.units import revolution_s
 from engines.description.cranktrain import Cranktrain, Cylinder, Flywheel, Load, from_dict, to_dict
 from engines.presets import THESIS_CRANKSHAFT, firing_order_cylinders, preset
 from engines.studies.compare import SIGNIFICANT
+from engines.studies.free_vibration import THESIS_PERIOD_ERROR, free_vibration_period  # noqa: F401 (re-exported)
 
 CAUSE_SHARE = 0.25  # A variant explains a cause when it removes (T, S) or keeps (C) this share of the difference.
 STIFF_FACTOR = 100.0  # Thesis 5.4.9: crankshaft stiffness x 100 for the "rigid" MBS.
@@ -83,7 +83,6 @@ IRREGULARITY_INERTIAS = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0)  # kg m^2, Figures
 IRREGULARITY_SPEEDS = (750.0, 4000.0)  # rpm
 DAMPING_STEPS = (60, 100, 180, 250, 400, 800, 1600)  # steps/rev of study (d)
 DAMPING_STEPS_QUICK = (100, 180, 400)
-THESIS_PERIOD_ERROR = {180: 0.05, 400: 0.02}  # Thesis 5.4.10: about 5 % at 180 steps/rev, 2 % at 400
 
 
 @dataclass(frozen=True)
@@ -235,40 +234,6 @@ def section_letters(row: dict, k: int) -> str:
 
 
 # ---------------------------------------------------------------------------------------------- (d) damping
-
-
-def free_vibration_period(steps_per_rev: int, rho_inf: float = 0.9, speed_rpm: float = 4000.0,
-                          inertias=(1.006, 0.006), stiffness: float = 400000.0, periods: int = 12) -> dict:
-    """(d) Two inertias on a torsional spring (the two-cylinder engine's shaft, thesis Figure 40) vibrating freely,
-    integrated by generalized-alpha with the step of ``steps_per_rev`` at ``speed_rpm``: the period from the
-    zero crossings of the twist against the exact period, and the amplitude decay per period."""
-    from engines.mbs import GROUND, MultibodySystem, RevoluteJoint, RigidBody, RotationalSpringDamper, simulate
-
-    j1, j2 = inertias
-    omega_n = math.sqrt(stiffness * (1.0 / j1 + 1.0 / j2))
-    exact = 2.0 * math.pi / omega_n
-    rate = 1.0  # rad/s relative speed at t = 0, zero net momentum
-    s = MultibodySystem()
-    s.add_body(RigidBody("crank1", mass=1.0, inertia=j1, omega=-rate * j2 / (j1 + j2)))
-    s.add_body(RigidBody("crank2", mass=1.0, inertia=j2, omega=rate * j1 / (j1 + j2)))
-    s.add_joint(RevoluteJoint("bearing1", body_i="crank1", body_j=GROUND))
-    s.add_joint(RevoluteJoint("bearing2", body_i="crank2", body_j=GROUND))
-    s.add_force(RotationalSpringDamper("section1", body_i="crank1", body_j="crank2", stiffness=stiffness))
-    step = revolution_s(speed_rpm) / steps_per_rev
-    sim = simulate(s, periods * exact, step, rho_inf=rho_inf, path="numpy")
-    if not sim.success:
-        return {"steps_per_rev": steps_per_rev, "status": "failed", "message": sim.message}
-    twist = sim.coordinate("crank2") - sim.coordinate("crank1")
-    t = sim.t
-    up = np.nonzero((twist[:-1] < 0.0) & (twist[1:] >= 0.0))[0]  # upward zero crossings, linear interpolation
-    crossings = t[up] - twist[up] * (t[up + 1] - t[up]) / (twist[up + 1] - twist[up])
-    period = float(np.mean(np.diff(crossings))) if crossings.size > 2 else math.nan
-    peaks = [float(np.max(np.abs(twist[(t >= a) & (t < b)]))) for a, b in zip(crossings, crossings[1:], strict=False)]
-    decay = float((peaks[-1] / peaks[0]) ** (1.0 / (len(peaks) - 1))) if len(peaks) > 1 else math.nan
-    return {"steps_per_rev": steps_per_rev, "status": "succeeded", "message": "",
-            "steps_per_period": exact / step, "exact_period_ms": exact * 1e3, "period_ms": period * 1e3,
-            "period_error": period / exact - 1.0, "amplitude_ratio_per_period": decay,
-            "thesis_period_error": THESIS_PERIOD_ERROR.get(steps_per_rev)}
 
 
 # ---------------------------------------------------------------------------------------------- (e) response
@@ -464,8 +429,9 @@ def summary_text(out: dict) -> str:
     lines += _table(["case", "thesis [N]", "ours [N]", "match", "source"],
                     [[c["case"], f"{c['thesis_n']:.2f}", f"{c['ours_n']:.2f}", "yes" if c["match"] else "NO",
                       c["source"]] for c in out["mass_force_checks"]]) + [""]
-    lines += ["(b) Table 14: largest MBS - kinetostatic difference relative to the MBS amplitude "
-              "(section moments against the frequency model without static moments, as V-Engine):"]
+    lines += ["(b) Table 14: largest MBS - kinetostatic difference over the cycle relative to the MBS amplitude"
+              " max|MBS| (the thesis' appendix; section moments against the frequency model without static moments,"
+              " as V-Engine):"]
     lines += _table(["case", "quantity", "ours", "thesis", "stiff MBS", "const.-speed MBS", "MBS", "kinetostatic",
                      "MBS ampl."],
                     [[r["case"], r["quantity"], r["ours"], r["thesis"], _fmt(r.get("stiff_rel")),
@@ -492,9 +458,10 @@ def summary_text(out: dict) -> str:
               " small at 4000 rpm; falling like 1/J_F and, at a given J_F, steeply with speed", ""]
     lines += ["(d) numerical damping of generalized-alpha (rho_inf 0.9), free vibration 1.006 / 0.006 kg m^2,"
               " 400000 Nm/rad at 4000 rpm (Figure 51):"]
-    lines += _table(["steps/rev", "steps/period", "period error", "thesis", "amplitude ratio per period"],
+    lines += _table(["steps/rev", "steps/period", "period error", "closed form", "thesis", "amplitude ratio / period"],
                     [[str(r["steps_per_rev"]), _fmt(r.get("steps_per_period"), 1, False),
-                      _fmt(r.get("period_error"), 2), _fmt(r.get("thesis_period_error"), 0),
+                      _fmt(r.get("period_error"), 2), _fmt(r.get("theory_period_error"), 2),
+                      _fmt(r.get("thesis_period_error"), 0),
                       _fmt(r.get("amplitude_ratio_per_period"), 5, False)]
                      for r in out["numerical_damping"]]) + [""]
     lines += ["(e) torsional response over speed, MBS run-up / frequency domain (Figures 37, 54):"]

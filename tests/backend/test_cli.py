@@ -111,3 +111,18 @@ def test_every_command_has_help():
     for args in (["--help"], ["run", "--help"], ["presets", "--help"], ["preset", "--help"], ["serve", "--help"]):
         proc = run_cli(*args)
         assert proc.returncode == 0 and "usage" in proc.stdout
+
+
+def test_warnings_go_to_stderr_with_the_result_on_stdout(tmp_path, capsys):
+    """An MBS run with a step too coarse for the four-cylinder shaft: the JSON on stdout keeps the warnings, stderr
+    shows each one on its own line."""
+    assert main(["preset", "thesis-4cyl-gas"]) == 0
+    path = tmp_path / "spec.json"
+    path.write_text(capsys.readouterr().out)
+    assert main(["run", str(path), "--model", "mbs", "-o", "steps_per_rev=100", "-o", "settle_cycles=0",
+                 "-o", "error_estimate=false", "--format", "json"]) == 0
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert result["warnings"] and "torsional mode 3" in result["warnings"][0]
+    lines = [line for line in captured.err.splitlines() if line.startswith("cranksim: warning: ")]
+    assert lines == [f"cranksim: warning: {w}" for w in result["warnings"]]

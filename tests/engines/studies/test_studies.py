@@ -49,6 +49,12 @@ def test_period_error_grows_as_the_step_coarsens():
     assert 0.01 < coarse["period_error"] < 0.08  # thesis: about 5 % at 180 steps/rev
     assert 0 < fine["period_error"] < 0.01
     assert coarse["exact_period_ms"] == pytest.approx(1e3 / 1303.36, rel=1e-5)  # MODEL.md check value
+    # the estimator against generalized-alpha's closed form (issue 13: 11.65 % at 100 steps/rev, decay below 1)
+    for run in (free_vibration_period(100), coarse, free_vibration_period(400), fine, free_vibration_period(1600)):
+        assert run["period_error"] == pytest.approx(run["theory_period_error"], rel=1e-6)
+        assert run["amplitude_ratio_per_period"] == pytest.approx(run["theory_amplitude_ratio_per_period"], abs=1e-9)
+        assert run["amplitude_ratio_per_period"] < 1.0
+    assert free_vibration_period(100)["period_error"] == pytest.approx(0.11652, abs=5e-5)
 
 
 def test_cli_study_thesis_quick(tmp_path, capsys):
