@@ -20,6 +20,7 @@ from engines.description.fields import default_of
 from engines.description.schema import json_schema
 
 Progress = Callable[[float, str], bool]
+SHARED_THROW_MODELS = ("kinetostatic", "balance", "mbs", "sweep")  # Models that run V/W/boxer pins shared by rods.
 log = logging.getLogger("cranksim.models")
 
 
@@ -55,6 +56,8 @@ MODELS: dict[str, ModelEntry] = {
                             "multibody run-up over speed: transient torsional response"),
     "compare": ModelEntry("engines.studies.compare", "CompareOptions", "run_compare",
                           "kinetostatic, analytic, MBS and frequency side by side with the Table-14 metric"),
+    "balance": ModelEntry("engines.kinetostatic.balance_model", "BalanceOptions", "run_balance",
+                          "balancing helper: counterweights and balance shafts that cancel orders 1 and 2"),
     "sweep": ModelEntry("engines.studies.sweep", "SweepOptions", "run_sweep",
                         "one model over a grid of description variants"),
 }
@@ -103,6 +106,9 @@ def run_model(
 ) -> ModelResult:
     """Run model ``name`` on ``spec`` with options from a mapping; a result with NaN becomes a failure."""
     parsed = model_options(name, options)
+    if spec.shares_throws and name not in SHARED_THROW_MODELS:
+        return failed(name, spec, f"model {name!r} does not handle crank throws shared by several cylinders yet;"
+                                  f" run {', '.join(SHARED_THROW_MODELS)}")
     _, run = MODELS[name].load()
     result = run(spec, parsed, progress)
     if result.ok:

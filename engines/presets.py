@@ -18,6 +18,7 @@ from engines.description.cranktrain import (
     Load,
     Masses,
 )
+from engines.layout_presets import LAYOUT_PRESETS
 
 THESIS_SPEED_RPM = 4000.0  # Nominal speed of the thesis' steady-state cases.
 THESIS_MEAN_GAS_MOMENT_NM = 45.50  # Mean gas moment per cylinder of the shipped curve at 4000 rpm.
@@ -130,6 +131,7 @@ PRESETS: dict[str, Callable[[], Cranktrain]] = {
     "mendes-2008-i6-diesel": mendes_2008_i6_diesel,
     "example-i6-viscous-damper": example_i6_viscous_damper,
     "example-i4-dual-mass-flywheel": example_i4_dual_mass_flywheel,
+    **LAYOUT_PRESETS,
 }
 DEFAULT_PRESET = "thesis-2cyl-gas"  # The example the app opens with.
 

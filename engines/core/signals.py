@@ -4,7 +4,7 @@ import numpy as np
 
 from engines.kinetostatic.forces import order_amplitudes
 
-FREE_FORCE_ORDERS = (1, 2, 4, 6)  # Crankshaft orders reported for the free forces and moments.
+FREE_FORCE_ORDERS = tuple(range(1, 13))  # Crankshaft orders reported for the free forces and moments: 1 ... 12.
 
 
 def extreme_scalars(name: str, unit: str, signal: np.ndarray) -> dict[str, float]:

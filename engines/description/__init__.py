@@ -7,6 +7,7 @@ module             job
 ``constants``      legal values of every string flag (single source, reused by the API)
 ``checks``         range checks that raise SpecError
 ``cranktrain``     the description's frozen dataclasses and their JSON form
+``layout``         crank throws shared by cylinders, counterweights, balance shafts (their conventions)
 =================  ===================================================================================
 
 ``engines.description.Cranktrain`` (and the other dataclasses, ``from_dict``, ``to_dict``) are
@@ -14,6 +15,9 @@ re-exported here: that is the public import path.
 """
 
 from engines.description.cranktrain import (
+    BalanceShaft,
+    Balancing,
+    Counterweight,
     Crankshaft,
     Cranktrain,
     Cylinder,
@@ -23,9 +27,11 @@ from engines.description.cranktrain import (
     Load,
     Masses,
     PressureTable,
+    Throw,
     from_dict,
     to_dict,
 )
 
-__all__ = ["Crankshaft", "Cranktrain", "Cylinder", "Flywheel", "Gas", "Geometry", "Load", "Masses",
+__all__ = ["BalanceShaft", "Balancing", "Counterweight", "Throw",
+           "Crankshaft", "Cranktrain", "Cylinder", "Flywheel", "Gas", "Geometry", "Load", "Masses",
            "PressureTable", "from_dict", "to_dict"]

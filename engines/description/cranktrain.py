@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 
 from engines.core.units import rpm_to_rad_s
 from engines.description import fields as fd
+from engines.description import layout
 from engines.description.constants import (
     CYCLE_DEG,
     CYCLES,
@@ -35,6 +36,7 @@ from engines.description.drivetrain import (
     check_scaled_gas,
 )
 from engines.description.errors import SpecError
+from engines.description.layout import BalanceShaft, Balancing, Counterweight, Throw  # noqa: F401 (re-exported)
 
 FIRING_TOLERANCE_DEG = 1e-6  # Allowed mismatch of firing_deg and tdc_deg modulo 360.
 MIN_TABLE_POINTS = 8  # Fewest samples of a gas-pressure table.
@@ -46,21 +48,36 @@ def _set(obj, name: str, value) -> None:
     object.__setattr__(obj, name, value)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Cylinder:
-    """One cylinder: where its piston is at TDC, when it fires, its bank and axial position."""
+    """One cylinder: where its piston is at TDC, when it fires, its bank, axial position and throw.
 
-    tdc_deg: float = fd.number(lo=-720, hi=720, unit="deg", display="deg", label="TDC angle",
-                               help="shaft angle at which this cylinder's piston is at TDC")
+    With ``throw`` given (an index into ``Cranktrain.throws``), ``tdc_deg`` is implied by the throw
+    and the bank (see :mod:`engines.description.layout`) and ``axial_position_m`` defaults to the throw's.
+    """
+
+    tdc_deg: float | None = fd.number(None, lo=-720, hi=720, unit="deg", display="deg", label="TDC angle",
+                                      nullable=True, help="shaft angle at which this cylinder's piston is at TDC;"
+                                                          " blank: implied by its throw")
     firing_deg: float = fd.number(lo=0, hi=720, unit="deg", display="deg", label="Firing angle",
                                   help="shaft angle of firing TDC; equals tdc_deg modulo 360")
     bank_deg: float = fd.number(0.0, lo=-180, hi=180, unit="deg", display="deg", label="Bank angle",
                                 help="angle of the cylinder axis from vertical, in the direction of rotation")
-    axial_position_m: float = fd.number(0.0, lo=-10, hi=10, unit="m", display="mm", label="Axial position",
-                                        help="position along the crankshaft (moments of free forces)")
+    axial_position_m: float | None = fd.number(None, lo=-10, hi=10, unit="m", display="mm", label="Axial position",
+                                               nullable=True, help="position along the crankshaft (moments of free"
+                                                                   " forces); blank: its throw's, or 0")
+    throw: int | None = fd.integer(None, lo=0, hi=MAX_CYLINDERS - 1, nullable=True, label="Throw",
+                                   help="0-based index of the crank throw this cylinder's rod runs on")
 
     def __post_init__(self):
         fd.validate(self)
+        if self.throw is None:
+            if self.tdc_deg is None:
+                raise SpecError("tdc_deg", "is required unless the cylinder names a throw ([-720, 720] deg)")
+            if self.axial_position_m is None:
+                _set(self, "axial_position_m", 0.0)
+        if self.tdc_deg is None:
+            return
         mismatch = (self.firing_deg - self.tdc_deg) % 360.0
         if min(mismatch, 360.0 - mismatch) > FIRING_TOLERANCE_DEG:
             raise SpecError(
@@ -305,11 +322,16 @@ class Cranktrain:
                                                        help="disks outward from the crank farthest from the flywheel")
     dampers: tuple[Damper, ...] = fd.nested_list(Damper, default=(), max_length=10, label="Dampers",
                                                  help="torsional vibration dampers")
+    throws: tuple[Throw, ...] = fd.nested_list(Throw, default=(), max_length=MAX_CYLINDERS, label="Crank throws",
+                                               help="optional; without them every cylinder has its own throw")
+    balancing: Balancing = fd.nested(Balancing, label="Balancing")
 
     def __post_init__(self):
         fd.validate(self)
         if not 1 <= len(self.cylinders) <= MAX_CYLINDERS:
             raise SpecError("cylinders", f"must hold 1 to {MAX_CYLINDERS} cylinders, got {len(self.cylinders)}")
+        _set(self, "cylinders", layout.resolve_cylinders(self.cylinders, self.throws))
+        layout.check_balancing(self.balancing, self.n_cranks)
         for i, cyl in enumerate(self.cylinders):
             if self.cycle == "two_stroke" and cyl.firing_deg > 360:
                 raise SpecError(f"cylinders[{i}].firing_deg",
@@ -319,7 +341,7 @@ class Cranktrain:
                             f"must be in [0, rod_length_m = {self.geometry.rod_length_m:g}] m,"
                             f" got {self.masses.rod_cg_from_big_end_m:g}")
         try:
-            _set(self, "crankshaft", self.crankshaft.expanded(len(self.cylinders)))
+            _set(self, "crankshaft", self.crankshaft.expanded(self.n_cranks))
         except SpecError as err:
             raise err.prefixed("crankshaft") from None
         check_drivetrain(self)
@@ -332,6 +354,21 @@ class Cranktrain:
     @property
     def n_cylinders(self) -> int:
         return len(self.cylinders)
+
+    @property
+    def cranks(self) -> tuple[layout.Crank, ...]:
+        """The crank throws with their cylinders: ``throws``, or one per cylinder without them."""
+        return layout.cranks(self.cylinders, self.throws)
+
+    @property
+    def n_cranks(self) -> int:
+        """Number of crank throws (torsional inertias on the crankshaft): ``len(throws)`` or one per cylinder."""
+        return len(self.throws) if self.throws else len(self.cylinders)
+
+    @property
+    def shares_throws(self) -> bool:
+        """True when some throw carries more than one cylinder (V, W, boxer with shared pins)."""
+        return self.n_cranks < self.n_cylinders
 
     @property
     def cycle_deg(self) -> float:

@@ -18,6 +18,8 @@ import numpy as np
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.kinematics import SliderCrankState, slider_crank
 
+INTERNAL = ("crank_angle_rad", "pin_x", "pin_y")  # CylinderForces fields not reported per cylinder.
+
 
 @dataclass(frozen=True)
 class CylinderForces:
@@ -43,10 +45,26 @@ class CylinderForces:
     crank_moment_nm: np.ndarray
     free_force_vertical_n: np.ndarray
     free_force_horizontal_n: np.ndarray
+    pin_x: np.ndarray | None = None  # sin(psi): direction of the crank pin, engine frame (not reported)
+    pin_y: np.ndarray | None = None  # cos(psi)
 
     def per_cylinder(self, k: int) -> dict[str, np.ndarray]:
         """The arrays of cylinder ``k`` by name (the result contract's ``series.cylinders[k]``)."""
-        return {name: getattr(self, name)[k] for name in self.__dataclass_fields__ if name != "crank_angle_rad"}
+        return {name: getattr(self, name)[k] for name in self.__dataclass_fields__ if name not in INTERNAL}
+
+
+def cylinder_rotating_mass_kg(spec: Cranktrain) -> float | np.ndarray:
+    """Rotating mass at the pin radius counted with each cylinder: the big-end share of its rod plus
+    its share of the crank's unbalanced mass (``crank_rotating_kg`` split evenly among the cylinders
+    of a shared throw). A number when every cylinder has its own throw, else shape (n_cylinders, 1)."""
+    if not spec.shares_throws:
+        return spec.rotating_mass_kg
+    m = spec.masses
+    rod_share = spec.rotating_mass_kg - m.crank_rotating_kg
+    per_cylinder = np.empty(spec.n_cylinders)
+    for crank in spec.cranks:
+        per_cylinder[list(crank.cylinders)] = rod_share + m.crank_rotating_kg / len(crank.cylinders)
+    return per_cylinder[:, None]
 
 
 def crank_angles_rad(spec: Cranktrain, shaft_deg: np.ndarray) -> np.ndarray:
@@ -89,7 +107,8 @@ def cylinder_forces(
     kin = _kinematics_by_tdc(spec, theta, g)
     omega = np.asarray(omega_rad_s, dtype=float)
     alpha = np.asarray(alpha_rad_s2, dtype=float)
-    m_osc, m_rot, r = spec.oscillating_mass_kg, spec.rotating_mass_kg, g.crank_radius_m
+    m_osc, r = spec.oscillating_mass_kg, g.crank_radius_m
+    m_rot = cylinder_rotating_mass_kg(spec)
 
     accel = kin.ddu * omega**2 + kin.du * alpha
     piston_force = gas_force_n - m_osc * accel
@@ -119,6 +138,8 @@ def cylinder_forces(
         crank_moment_nm=piston_force * kin.du,
         free_force_vertical_n=axial_inertia * axis_y + centrifugal * pin_y + tangential_inertia * pin_x,
         free_force_horizontal_n=axial_inertia * axis_x + centrifugal * pin_x - tangential_inertia * pin_y,
+        pin_x=pin_x,
+        pin_y=pin_y,
     )
 
 

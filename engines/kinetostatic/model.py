@@ -2,7 +2,9 @@
 
 Every cylinder's piston kinematics, gas and mass forces and crank moments on a uniform grid
 over one working cycle (720 deg four-stroke, 360 deg two-stroke); the totals: free forces,
-engine torque, free moments and the free forces per crankshaft order.
+engine torque, free moments and the free forces per crankshaft order, with the counterweights and
+balance shafts (:mod:`engines.kinetostatic.balancing`); big-end, small-end and main-bearing loads
+(:mod:`engines.kinetostatic.bearings`).
 """
 
 from dataclasses import dataclass
@@ -17,6 +19,8 @@ from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.gas.pressure import gas_force_n
+from engines.kinetostatic.balancing import order_scalars, with_balancing
+from engines.kinetostatic.bearings import bearing_loads, bearing_scalars, bearing_series
 from engines.kinetostatic.forces import cylinder_forces, total_series
 
 
@@ -48,6 +52,13 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
     omega = spec.omega_rad_s
     forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg))
     series = {"shaft_deg": shaft_deg, **total_series(spec, forces)}
+    unbalanced = None
+    if not spec.balancing.empty:
+        unbalanced = dict(series)
+        series.update(with_balancing(spec, series, shaft_deg, omega))
+    loads = bearing_loads(spec, forces, shaft_deg, omega)
+    load_series, load_cylinders = bearing_series(loads)
+    series.update(load_series)
     scalars = {
         "speed_rpm": spec.speed_rpm,
         "omega_rad_s": omega,
@@ -57,13 +68,15 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
         "gas_torque_mean_nm": float(series["gas_torque_nm"].mean()),
         "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
         **free_force_scalars(series, spec.cycle_deg),
+        **order_scalars(series, unbalanced, spec.cycle_deg),
+        **bearing_scalars(loads),
     }
     return ModelResult(
         model="kinetostatic",
         spec=spec,
         scalars=scalars,
         series=series,
-        cylinders=[forces.per_cylinder(k) for k in range(spec.n_cylinders)],
+        cylinders=[forces.per_cylinder(k) | load_cylinders[k] for k in range(spec.n_cylinders)],
     )
 
 

@@ -83,6 +83,13 @@ def base_for(spec: dict, path: str, root: dict) -> dict:
         base["gas"] = {"kind": "scaled", "peaks": [{"speed_rpm": 2000.0, "peak_pressure_pa": 1e7}], "base_curve": {
             "crank_deg": [10.0 * k for k in range(72)],
             "pressure_pa": [1e5 + 1e6 * math.sin(math.radians(5.0 * k)) ** 8 for k in range(72)]}}
+    if path.startswith("throws["):  # every cylinder on its own throw, at its TDC
+        base["throws"] = [{"angle_deg": c["tdc_deg"]} for c in base["cylinders"]]
+        base["cylinders"] = [{k: v for k, v in c.items() if k != "tdc_deg"} | {"throw": j}
+                             for j, c in enumerate(base["cylinders"])]
+    if path.startswith("balancing."):
+        base["balancing"] = {"counterweights": [{"throw": 0, "mass_radius_kgm": 0.01}],
+                             "balance_shafts": [{"speed_ratio": 1, "unbalance_kgm": 0.01}]}
     if path.startswith("load."):
         base["load"] = {"kind": "constant", "moment_nm": 10.0} if path == "load.moment_nm" else {
             "kind": "damping", "coefficient_nms_per_rad": 0.01}
