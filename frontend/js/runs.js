@@ -165,6 +165,17 @@ export class Runs {
         </span>`;
       li.querySelector(".status").textContent = statusText(run);
       li.querySelector(".status").title = statusText(run);
+      const warnings = run.result?.warnings ?? [];
+      if (warnings.length) { // every warning of the result, in full, on its own line under the run
+        const list = document.createElement("ul");
+        list.className = "run-warnings";
+        for (const text of warnings) {
+          const item = document.createElement("li");
+          item.textContent = `⚠ ${text}`;
+          list.append(item);
+        }
+        li.append(list);
+      }
       li.querySelector("input").addEventListener("change", (e) => {
         run.visible = e.target.checked;
         this.onChange();

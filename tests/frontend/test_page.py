@@ -10,6 +10,7 @@ import os
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.browser
@@ -116,8 +117,10 @@ def test_design_page(page, server_url):
     page.wait_for_selector("#validation-status[data-state=valid]")
     run_model(page, mbs_button, mbs_model)
     omega = {t["name"]: t["y"] for t in traces(page, "plot-omega") if t["name"].startswith("MBS")}
-    big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]
-    assert len(big) == len(small) and max(abs(a - b) for a, b in zip(big, small, strict=True)) > 1.0
+    big, small = omega["MBS · J_F=1 kg m²"], omega["MBS · J_F=0 kg m²"]  # auto steps: each its own grid
+    grid = [720.0 * i / len(small) for i in range(len(small))]
+    big_there = np.interp(grid, [720.0 * i / len(big) for i in range(len(big))], big)
+    assert max(abs(a - b) for a, b in zip(big_there, small, strict=True)) > 1.0
 
     page.select_option("#options-model", "frequency-sweep")  # the options panel shows that model's options
     page.get_by_label("Sweep step [rpm]").fill("50")
@@ -333,3 +336,22 @@ def test_edits_make_the_set_up_custom_and_files_replace_old_errors(page):
     page.wait_for_function("() => document.getElementById('server-status').textContent === 'opened good.json'")
     assert page.locator("#preset").input_value() == "custom"
     page.wait_for_selector("#validation-status[data-state=valid]")
+
+
+def test_a_run_with_warnings_shows_them_in_full_on_the_run(page):
+    """Issue 13: an MBS run at a step too coarse for the four-cylinder shaft succeeds with a warning naming the
+    mode; the run entry shows it, readable and not cut off, inside the run list."""
+    start_page(page, "thesis-4cyl-gas")
+    page.select_option("#options-model", "mbs")
+    page.get_by_label("Steps per revolution").fill("100")
+    page.get_by_label("Settle cycles").fill("0")
+    row = run_to_end(page, "MBS")
+    assert row.get_attribute("data-status") == "succeeded", row.inner_text()
+    warning = row.locator(".run-warnings li").first
+    text = warning.inner_text()
+    assert "torsional mode 3 (2342 Hz)" in text and "steps per period" in text and "auto" in text
+    fits = warning.evaluate("el => [el.scrollWidth <= el.clientWidth + 1, el.scrollHeight <= el.clientHeight + 1,"
+                            " getComputedStyle(el).whiteSpace, getComputedStyle(el).display]")
+    assert fits[:2] == [True, True] and fits[2] != "nowrap" and fits[3] != "none", fits
+    shown, within = warning.bounding_box(), box(page, "#run-list")
+    assert shown["x"] >= within["x"] - 1 and shown["x"] + shown["width"] <= within["x"] + within["width"] + 1
