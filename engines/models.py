@@ -60,6 +60,8 @@ MODELS: dict[str, ModelEntry] = {
                           "balancing helper: counterweights and balance shafts that cancel orders 1 and 2"),
     "sweep": ModelEntry("engines.studies.sweep", "SweepOptions", "run_sweep",
                         "one model over a grid of description variants"),
+    "damper-design": ModelEntry("engines.studies.damper", "DamperDesignOptions", "run_damper_design",
+                                "tune a torsional damper's stiffness and damping against the largest section moment"),
 }
 
 

@@ -125,6 +125,7 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
                                     (disk.stiffness_nm_per_rad, disk.relative_damping_nms_per_rad, disk.loss_factor))
     dof_of["flywheel"] = crank_dof[0] if flywheel_dof is None else flywheel_dof
     ends = [(i, i + 1) for i in range(len(names) - 1)]
+    n_main = len(names)
     for damper in spec.dampers:
         hub = dof_of[damper.attached_to]
         sections.append((damper.stiffness_nm_per_rad or 0.0, damper.damping_nms_per_rad, 0.0))
@@ -138,4 +139,4 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
         relative_damping_nms_per_rad=table[:, 1].copy(), absolute_damping_nms_per_rad=np.array(absolute),
         crank_dof=np.array(crank_dof), crank_sections=crank_sections, flywheel_dof=flywheel_dof,
         load_dof=load_dof, names=tuple(names), loss_factor=table[:, 2].copy(),
-        section_ends=np.array(ends, dtype=int).reshape(-1, 2), notes=tuple(notes))
+        section_ends=np.array(ends, dtype=int).reshape(-1, 2), notes=tuple(notes), n_main=n_main)

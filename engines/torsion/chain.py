@@ -79,6 +79,7 @@ class TorsionModel:
     output_sections : the order in which results list the sections: the crankshaft sections first (so that
         index k is "crank k+1-crank k+2" as before), then the others along the chain
     notes : warnings of the model building (e.g. a linearised dual-mass flywheel)
+    n_main : number of main-line inertias (default: up to the first section that is not (s, s + 1))
     """
 
     inertia_kgm2: np.ndarray
@@ -95,6 +96,7 @@ class TorsionModel:
     section_names: tuple[str, ...] = ()
     output_sections: np.ndarray | None = None
     notes: tuple[str, ...] = ()
+    n_main: int | None = None
 
     def __post_init__(self):
         n = len(self.inertia_kgm2)
@@ -104,12 +106,13 @@ class TorsionModel:
             object.__setattr__(self, "section_ends", np.column_stack([np.arange(n - 1), np.arange(1, n)]))
         ends = np.asarray(self.section_ends, dtype=int).reshape(-1, 2)
         object.__setattr__(self, "section_ends", ends)
-        main = np.flatnonzero(ends[:, 1] != ends[:, 0] + 1)
-        n_main = n if main.size == 0 else int(ends[main[0], 1])
+        if self.n_main is None:  # the main line ends where the first branch starts
+            branch = np.flatnonzero(ends[:, 1] != ends[:, 0] + 1)
+            object.__setattr__(self, "n_main", n if branch.size == 0 else int(ends[branch[0], 1]))
+        n_main = self.n_main
         if np.any(ends[:n_main - 1, 1] != np.arange(1, n_main)) or np.any(ends[n_main - 1:, 1] < n_main) or np.any(
                 ends[n_main - 1:, 0] >= n_main):
             raise ValueError("sections must form a main line (s, s + 1) followed by branches (hub, ring)")
-        object.__setattr__(self, "n_main", n_main)
         if not self.section_names:
             object.__setattr__(self, "section_names", tuple(f"{self.names[a]}-{self.names[b]}" for a, b in ends))
         if self.output_sections is None:
