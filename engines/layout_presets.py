@@ -25,9 +25,9 @@ EXAMPLE_NOTE = "illustrative data"  # Put in every example's name.
 def _masses(scale: float) -> Masses:
     """Typical moving masses for a bore of ``scale`` * 86 mm; the rod's inertia makes the two-mass
     split exact (``m c (l - c)``)."""
-    rod_kg, rod_length, cg = 0.55 * scale**3, 0.145 * scale, 0.040 * scale
+    rod_kg, rod_length, cg = 0.55 * scale**3, round(0.145 * scale, 6), round(0.040 * scale, 6)
     return Masses(piston_kg=0.45 * scale**3, rod_kg=rod_kg, rod_cg_from_big_end_m=cg,
-                  rod_inertia_kgm2=round(rod_kg * cg * (rod_length - cg), 9),
+                  rod_inertia_kgm2=rod_kg * cg * (rod_length - cg),
                   crank_inertia_kgm2=0.006 * scale**5, crank_rotating_kg=0.5 * scale**3)
 
 

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from engines.core import loads
+from engines.cranktrain_mbs.layout import add_balance_shafts, add_crank, pin_loads
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
 from engines.gas.pressure import gas_curve, mean_gas_moment_nm
@@ -72,8 +73,19 @@ class CranktrainModel:
 
 
 def pin_offsets_rad(spec: Cranktrain) -> np.ndarray:
-    """Angle of each crank pin from the vertical at shaft angle 0: ``bank_deg - tdc_deg``."""
-    return np.deg2rad([c.bank_deg - c.tdc_deg for c in spec.cylinders])
+    """Angle of each crank pin from the vertical at shaft angle 0, one per crank throw: ``bank_deg - tdc_deg``
+    of its cylinders (``-angle_deg`` of the throw)."""
+    return np.deg2rad([spec.cylinders[c.cylinders[0]].bank_deg - spec.cylinders[c.cylinders[0]].tdc_deg
+                       for c in spec.cranks])
+
+
+def crank_number(spec: Cranktrain) -> list[int]:
+    """The 1-based crank body of each cylinder (``crank{j}``)."""
+    out = [0] * spec.n_cylinders
+    for j, crank in enumerate(spec.cranks, start=1):
+        for k in crank.cylinders:
+            out[k] = j
+    return out
 
 
 def load_moment_nm(spec: Cranktrain) -> float:
@@ -86,7 +98,7 @@ def _rot(angle: float, x: float, y: float) -> tuple[float, float]:
     return c * x - s * y, s * x + c * y
 
 
-def gas_force_law(spec: Cranktrain, k: int, offset_rad: float) -> Fourier | None:
+def gas_force_law(spec: Cranktrain, k: int, offset_rad: float, body: str | None = None) -> Fourier | None:
     """The gas force of cylinder k (0-based) as a Fourier law of the angle of its crank body.
 
     ``F_G = (p(a) - p_crankcase) A`` with the cylinder's cycle angle ``a = shaft angle + 360 - firing_deg``
@@ -98,7 +110,7 @@ def gas_force_law(spec: Cranktrain, k: int, offset_rad: float) -> Fourier | None
     curve = gas_curve(spec.gas, spec.cycle, spec.speed_rpm)
     area = spec.geometry.piston_area_m2
     shift_rad = math.radians(360.0 - spec.cylinders[k].firing_deg)
-    return Fourier(body=f"crank{k + 1}", mean=(curve.mean_pa - spec.gas.crankcase_pressure_pa) * area,
+    return Fourier(body=body or f"crank{k + 1}", mean=(curve.mean_pa - spec.gas.crankcase_pressure_pa) * area,
                    cos=tuple(curve.cos_pa * area), sin=tuple(curve.sin_pa * area), scale=360.0 / spec.cycle_deg,
                    phase=offset_rad - shift_rad)
 
@@ -117,18 +129,22 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
     s.add_body(RigidBody("block", mass=BLOCK_MASS_KG, inertia=BLOCK_INERTIA_KGM2))
     s.add_joint(FixedJoint("mount", body_i="block", body_j=GROUND))
     lumped_flywheel = spec.flywheel.stiffness_nm_per_rad is None
-    n = spec.n_cylinders
+    n = spec.n_cranks
+    pin_points = []
+    for j in range(1, n + 1):
+        psi = float(offsets[j - 1])
+        inertia = m.crank_inertia_kgm2 + (spec.flywheel.inertia_kgm2 if j == 1 and lumped_flywheel else 0.0)
+        pin_points.append(add_crank(s, spec, j, psi, inertia, omega0))
+    add_balance_shafts(s, spec, omega0, options.constant_speed)
+    cranks_of = crank_number(spec)
     for k, cyl in enumerate(spec.cylinders, start=1):
-        psi = float(offsets[k - 1])
+        j = cranks_of[k - 1]
+        crank, pin_point = f"crank{j}", pin_points[j - 1]
+        psi = float(offsets[j - 1])
         bank = math.radians(cyl.bank_deg)
         theta = psi - bank  # crank angle from the cylinder axis
-        inertia = m.crank_inertia_kgm2 + (spec.flywheel.inertia_kgm2 if k == 1 and lumped_flywheel else 0.0)
         pin = _rot(psi, 0.0, r)
         pin_velocity = (-omega0 * pin[1], omega0 * pin[0])
-        # Crank body: its centre of mass (the unbalanced rotating mass) sits at the pin.
-        s.add_body(RigidBody(f"crank{k}", mass=m.crank_rotating_kg, inertia=inertia, x=pin[0], y=pin[1],
-                             theta=psi, vx=pin_velocity[0], vy=pin_velocity[1], omega=omega0))
-        s.add_joint(RevoluteJoint(f"bearing{k}", body_i="block", body_j=f"crank{k}", point_j=(0.0, -r)))
 
         axis = (-math.sin(bank), math.cos(bank))  # cylinder axis, away from the crank (mirrored frame)
         lateral = (-math.cos(bank), -math.sin(bank))  # direction the pin moves just after TDC
@@ -142,7 +158,7 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
         s.add_joint(PrismaticJoint(f"liner{k}", body_i="block", body_j=f"piston{k}", axis=axis,
                                    point_i=(e * lateral[0], e * lateral[1])))
         if m.rod_kg == 0.0:
-            s.add_joint(DistanceConstraint(f"rod{k}", body_i=f"crank{k}", body_j=f"piston{k}", length=l))
+            s.add_joint(DistanceConstraint(f"rod{k}", body_i=crank, body_j=f"piston{k}", point_i=pin_point, length=l))
         else:
             c = m.rod_cg_from_big_end_m
             dx, dy = piston[0] - pin[0], piston[1] - pin[1]
@@ -153,11 +169,12 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
                 x=pin[0] + c * dx / l, y=pin[1] + c * dy / l, theta=rod_angle,
                 vx=pin_velocity[0] + c * dvx / l, vy=pin_velocity[1] + c * dvy / l,
                 omega=(dx * dvy - dy * dvx) / (l * l)))
-            s.add_joint(RevoluteJoint(f"big_end{k}", body_i=f"crank{k}", body_j=f"rod{k}", point_j=(-c, 0.0)))
+            s.add_joint(RevoluteJoint(f"big_end{k}", body_i=crank, body_j=f"rod{k}", point_i=pin_point,
+                                      point_j=(-c, 0.0)))
             s.add_joint(RevoluteJoint(f"small_end{k}", body_i=f"piston{k}", body_j=f"rod{k}", point_j=(l - c, 0.0)))
 
-    for k in range(1, n + 1):
-        law = gas_force_law(spec, k - 1, float(offsets[k - 1]))
+    for k in range(1, spec.n_cylinders + 1):
+        law = gas_force_law(spec, k - 1, float(offsets[cranks_of[k - 1] - 1]), f"crank{cranks_of[k - 1]}")
         if law is not None:
             bank = math.radians(spec.cylinders[k - 1].bank_deg)
             s.add_force(PointForce(f"gas{k}", body_i="block", body_j=f"piston{k}",
@@ -204,7 +221,7 @@ class Histories:
 
 def shaft_histories(model: CranktrainModel, sim) -> Histories:
     """Crank speeds, section twists and moments against the shaft angle."""
-    n = model.spec.n_cylinders
+    n = model.spec.n_cranks
     crank_theta = np.array([sim.coordinate(f"crank{k}") for k in range(1, n + 1)])
     crank_omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
     crank_alpha = np.array([sim.a[:, sim.assembly.coordinate_index[(f"crank{k}", "theta")]] for k in range(1, n + 1)])
@@ -232,11 +249,13 @@ def histories(model: CranktrainModel, sim) -> Histories:
     g = spec.geometry
     top = math.sqrt((g.crank_radius_m + g.rod_length_m) ** 2 - g.pin_offset_m**2)
     travel, block_vertical, block_horizontal, bearing_vertical, bearing_horizontal = [], [], [], [], []
+    pins = pin_loads(model, sim)
     for k, cyl in enumerate(spec.cylinders, start=1):
         bank = math.radians(cyl.bank_deg)
         axis = (-math.sin(bank), math.cos(bank))
         travel.append(top - (sim.coordinate(f"piston{k}", "x") * axis[0] + sim.coordinate(f"piston{k}", "y") * axis[1]))
-        bearing, liner = sim.reaction(f"bearing{k}"), sim.reaction(f"liner{k}")
+        bearing, liner = pins.cylinder_bearing[k - 1] if spec.shares_throws else sim.reaction(f"bearing{k}"), \
+            sim.reaction(f"liner{k}")
         bearing_vertical.append(bearing.fy)
         bearing_horizontal.append(-bearing.fx)
         fx, fy = bearing.fx + liner.fx, bearing.fy + liner.fy
@@ -256,6 +275,7 @@ def histories(model: CranktrainModel, sim) -> Histories:
         "cylinder_free_force_horizontal_n": np.array(block_horizontal),
         "bearing_force_vertical_n": np.array(bearing_vertical),
         "bearing_force_horizontal_n": np.array(bearing_horizontal),
+        **pins.signals,
     }
     return Histories(shaft.shaft_rad, signals)
 

@@ -40,6 +40,7 @@ from engines.cranktrain_mbs.assembly import (
     load_moment_nm,
     resample,
 )
+from engines.cranktrain_mbs.layout import layout_series
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
 from engines.gas.pressure import mean_gas_moment_nm
@@ -186,6 +187,8 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
     z = np.array([c.axial_position_m for c in spec.cylinders])[:, None]
     series["free_moment_transverse_nm"] = (z * per_crank["cylinder_free_force_vertical_n"]).sum(axis=0)
     series["free_moment_vertical_nm"] = (z * per_crank["cylinder_free_force_horizontal_n"]).sum(axis=0)
+    layout, layout_cylinders = layout_series(spec, series)
+    series.update(layout)
     for name in ("section_moment_nm", "twist_rad", "crank_speed_rad_s", "crank_acceleration_rad_s2"):
         series[name] = list(series[name])
     series["time_s"] = series["time_s"] - series["time_s"][0]
@@ -194,7 +197,7 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
                   "free_force_vertical_n": per_crank["cylinder_free_force_vertical_n"][k],
                   "free_force_horizontal_n": per_crank["cylinder_free_force_horizontal_n"][k],
                   "bearing_force_vertical_n": per_crank["bearing_force_vertical_n"][k],
-                  "bearing_force_horizontal_n": per_crank["bearing_force_horizontal_n"][k]}
+                  "bearing_force_horizontal_n": per_crank["bearing_force_horizontal_n"][k], **layout_cylinders[k]}
                  for k in range(spec.n_cylinders)]
     sections = series["section_moment_nm"]
     drift = float(np.diff(cycle_speeds_rpm)[-1]) if options.total_cycles > 1 else 0.0
