@@ -203,7 +203,7 @@ def _compare_sections(result: dict, figures: _Figures) -> str:
                      _num(abs(d["mbs_value"] - d["reference_value"])), _num(d["mbs_amplitude"]), _pct(rel)]
         parts.append(_table(head, [cells], left=0))
         parts.append(f'<p class="caption">{_e(title)} of "{_e(result["spec"].get("name") or "the cranktrain")}" at'
-                     f" {_num(result['spec'].get('speed_rpm'), 0)} rpm; the difference is largest at shaft angle"
+                     f" {_e(speed_text(result))}; the difference is largest at shaft angle"
                      f" {_num(d['angle_deg'], 1)} deg.</p>")
     return "\n".join(parts)
 
@@ -277,12 +277,29 @@ def _generic_sections(result: dict, figures: _Figures) -> str:
     return "\n".join(parts)
 
 
-def _description_section(spec: dict) -> str:
+def actual_speed_rpm(result: dict) -> float | None:
+    """The mean speed a result ran at when it shows differently from the nominal speed (1 decimal), else None."""
+    scalars, nominal = result.get("scalars", {}), result.get("spec", {}).get("speed_rpm")
+    for holder in (scalars, scalars.get("mbs"), scalars.get("analytic")):
+        mean = holder.get("mean_speed_rpm") if isinstance(holder, dict) else None
+        if isinstance(mean, float | int) and math.isfinite(mean) and isinstance(nominal, float | int):
+            return float(mean) if _num(float(mean), 1) != _num(float(nominal), 1) else None
+    return None
+
+
+def speed_text(result: dict) -> str:
+    """'4000 rpm', or '4000 rpm (ran at 4003.2 rpm)' when the run's mean speed differs."""
+    text = f"{_num(result.get('spec', {}).get('speed_rpm'), 1)} rpm"
+    actual = actual_speed_rpm(result)
+    return text if actual is None else f"{text} (ran at {_num(actual, 1)} rpm)"
+
+
+def _description_section(spec: dict, result: dict | None = None) -> str:
     geometry, masses = spec.get("geometry", {}), spec.get("masses", {})
     shaft, flywheel, load, gas = (spec.get(k, {}) for k in ("crankshaft", "flywheel", "load", "gas"))
     rows = [
         ["name", _e(spec.get("name", ""))], ["cycle", _e(spec.get("cycle", ""))],
-        ["speed [rpm]", _num(spec.get("speed_rpm"), 1)], ["cylinders", str(len(spec.get("cylinders", [])))],
+        ["speed", _e(speed_text(result or {"spec": spec}))], ["cylinders", str(len(spec.get("cylinders", [])))],
         ["firing [deg]", _e(", ".join(f"{c.get('firing_deg', 0):g}" for c in spec.get("cylinders", [])))],
         ["crank radius / rod length / bore [m]",
          _e(f"{geometry.get('crank_radius_m')} / {geometry.get('rod_length_m')} / {geometry.get('bore_m')}")],
@@ -347,7 +364,7 @@ cranksim {_e(software_version())}; report created {created}</p>
 {body}
 {_solver_section(result)}
 {options}
-{_description_section(spec)}
+{_description_section(spec, result)}
 <script>{figures.script()}</script>
 </body></html>
 """

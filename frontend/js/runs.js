@@ -15,6 +15,19 @@ export function runTag(spec) {
 }
 
 /**
+ * The mean speed a run actually ran at, when it shows differently from the nominal speed (the MBS and
+ * the rigid shaft report `mean_speed_rpm`; a comparison holds its models' scalars), else null.
+ */
+export function actualSpeed(run) {
+  const scalars = run.result?.scalars ?? {};
+  const mean = [scalars.mean_speed_rpm, scalars.mbs?.mean_speed_rpm, scalars.analytic?.mean_speed_rpm]
+    .find((v) => typeof v === "number" && Number.isFinite(v));
+  return mean !== undefined && fmt(mean) !== fmt(run.spec.speed_rpm) ? mean : null;
+}
+
+const ranAt = (run) => (actualSpeed(run) === null ? "" : ` (ran at ${fmt(actualSpeed(run))} rpm)`);
+
+/**
  * Short tags for the plot legends: the flywheel inertia always, and the speed, engine name and a
  * repeat number only when the shown runs differ in them ("J_F=1 kg m²", "J_F=0 kg m² · 2000 rpm").
  */
@@ -24,7 +37,7 @@ export function legendTags(runs) {
   const name = differ((r) => r.spec.name ?? "");
   return new Map(runs.map((r) => {
     const parts = [`J_F=${fmt(r.spec.flywheel?.inertia_kgm2 ?? 0)} kg m²`];
-    if (speed) parts.push(`${fmt(r.spec.speed_rpm)} rpm`);
+    if (speed || actualSpeed(r) !== null) parts.push(`${fmt(r.spec.speed_rpm)} rpm${ranAt(r)}`);
     if (name && r.spec.name) parts.push(r.spec.name.slice(0, 24));
     if (r.repeat > 1) parts.push(`(${r.repeat})`);
     return [r.key, parts.join(" · ")];
@@ -98,6 +111,10 @@ export class Runs {
         run.status = "fetching";
         this.updateRow(run);
         run.result = await api.getResult(run.jobId);
+        if (ranAt(run)) {  // the run's labels name the speed it ran at next to the nominal one
+          run.name += ranAt(run);
+          run.tag += ranAt(run);
+        }
         if (run.result?.status && run.result.status !== "succeeded") run.message = run.result.message ?? run.result.status;
         run.progress = 1;
       }

@@ -58,3 +58,15 @@ def test_cli_report(tmp_path, capsys):
                  "-o", "harmonics=40"])
     assert code == 0, capsys.readouterr().err
     assert "Numerical Result" in out.read_text()
+
+
+def test_a_run_off_its_nominal_speed_says_the_speed_it_ran_at():
+    """Issue 13: a label with a speed shows the actual mean speed next to the nominal one when they differ."""
+    from backend.report import render_report, speed_text
+
+    result = {"model": "mbs", "status": "succeeded", "spec": {"speed_rpm": 4000.0, "name": "x"},
+              "scalars": {"mean_speed_rpm": 4003.24}, "series": {}, "warnings": []}
+    assert speed_text(result) == "4000.0 rpm (ran at 4003.2 rpm)"
+    assert "ran at 4003.2 rpm" in render_report(result)
+    result["scalars"]["mean_speed_rpm"] = 4000.02  # the same at the shown precision: nominal only
+    assert speed_text(result) == "4000.0 rpm"

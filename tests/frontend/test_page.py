@@ -355,3 +355,17 @@ def test_a_run_with_warnings_shows_them_in_full_on_the_run(page):
     assert fits[:2] == [True, True] and fits[2] != "nowrap" and fits[3] != "none", fits
     shown, within = warning.bounding_box(), box(page, "#run-list")
     assert shown["x"] >= within["x"] - 1 and shown["x"] + shown["width"] <= within["x"] + within["width"] + 1
+
+
+def test_a_run_off_its_nominal_speed_is_labelled_with_the_speed_it_ran_at(page):
+    """Issue 13: a damping load that balances the gas at another speed: the run's name and the legends
+    show the actual mean speed next to the nominal one."""
+    start_page(page)
+    page.get_by_label("Load kind").select_option("damping")
+    page.get_by_label("Load coefficient [Nm s/rad]").fill("0.1")
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    row = run_to_end(page, "Analytic")
+    assert row.get_attribute("data-status") == "succeeded"
+    assert re.search(r"4000 rpm \(ran at 8\d{3} rpm\)", row.inner_text()), row.inner_text()
+    names = [t["name"] for t in traces(page, "plot-omega")]
+    assert any("ran at 8" in n for n in names), names
