@@ -34,6 +34,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from engines.core import loads
+from engines.cranktrain_mbs.drivetrain import refuse_unsupported
 from engines.cranktrain_mbs.layout import add_balance_shafts, add_crank, pin_loads
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
@@ -121,6 +122,7 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
 
     ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the
     description's load on crank 1 when given (the run-up's drive)."""
+    refuse_unsupported(spec)
     options = options or MbsOptions()
     g, m = spec.geometry, spec.masses
     r, l, e = g.crank_radius_m, g.rod_length_m, g.pin_offset_m

@@ -230,7 +230,9 @@ def total_inertia_kgm2(spec) -> float:
     """Sum of every rotating inertia of the drivetrain [kg m^2]: cranks, flywheel (both masses), driveline,
     free-end disks and damper rings (the rotating and oscillating masses of the cylinders not included)."""
     fw = spec.flywheel
-    total = sum(crank_inertias_kgm2(spec)) + fw.inertia_kgm2
+    given = spec.crankshaft.crank_inertias_kgm2
+    cranks = sum(given) if given else spec.n_cylinders * spec.masses.crank_inertia_kgm2
+    total = cranks + fw.inertia_kgm2
     if fw.dual_mass is not None:
         total += fw.dual_mass.secondary_inertia_kgm2
     if spec.load.inertia_kgm2 is not None:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines.description.cranktrain import Cranktrain
+from engines.description.drivetrain import total_inertia_kgm2
 from engines.gas.pressure import gas_force_n
 from engines.kinetostatic.forces import crank_angles_rad
 from engines.kinetostatic.kinematics import slider_crank
@@ -134,10 +135,12 @@ class ShaftGrid:
 
 
 def shaft_inertia_kgm2(spec: Cranktrain) -> float:
-    """Constant inertia of the rigid shaft: cranks + flywheel + rotating masses at the pin radius."""
+    """Constant inertia of the rigid shaft: every rotating inertia of the drivetrain (cranks, flywheel and a
+    dual-mass flywheel's secondary, driveline, free-end disks, damper rings:
+    :func:`engines.description.drivetrain.total_inertia_kgm2`) + the rotating masses at the pin radius."""
     n = spec.n_cylinders
     r = spec.geometry.crank_radius_m
-    return n * spec.masses.crank_inertia_kgm2 + spec.flywheel.inertia_kgm2 + n * spec.rotating_mass_kg * r * r
+    return total_inertia_kgm2(spec) + n * spec.rotating_mass_kg * r * r
 
 
 def shaft_grid(spec: Cranktrain, start_deg: float, points: int) -> ShaftGrid:

@@ -87,3 +87,20 @@ def test_total_inertia_counts_every_element():
     assert total_inertia_kgm2(spec) == pytest.approx(expected, rel=1e-12)
     dmf = preset("example-i4-dual-mass-flywheel")
     assert total_inertia_kgm2(dmf) == pytest.approx(4 * 0.004 + 0.12 + 0.08 + 0.5, rel=1e-12)
+
+
+def test_rigid_shaft_carries_every_inertia():
+    from engines.rigid_shaft.energy import shaft_inertia_kgm2
+
+    spec = preset("example-i6-viscous-damper")
+    assert shaft_inertia_kgm2(spec) == pytest.approx(total_inertia_kgm2(spec), rel=1e-12)  # no rotating mass
+    old = preset("thesis-4cyl-gas")
+    assert shaft_inertia_kgm2(old) == 4 * 0.006 + 0.5  # unchanged for the thesis' chain
+
+
+@pytest.mark.parametrize("name", DRIVETRAIN_PRESETS)
+def test_multibody_model_refuses_what_it_does_not_carry(name):
+    from engines.models import run_model
+
+    with pytest.raises(SpecError, match="not carried by the multibody model yet"):
+        run_model("mbs", preset(name))
