@@ -13,6 +13,7 @@ import logging
 from collections.abc import Callable
 from dataclasses import MISSING, dataclass, fields
 
+from engines.core.cost import Cost, generic_estimate
 from engines.core.options import parse_options, plain_value
 from engines.core.results import ModelResult, failed, non_finite_names
 from engines.description.cranktrain import Cranktrain
@@ -32,11 +33,17 @@ class ModelEntry:
     options_class: str
     run_function: str
     description: str
+    cost: str = "estimate_cost"  # its cost estimate: a function of the module, or "module:function"
 
     def load(self) -> tuple[type, Callable]:
         """The options class and the run function (imports the module)."""
         mod = importlib.import_module(self.module)
         return getattr(mod, self.options_class), getattr(mod, self.run_function)
+
+    def cost_function(self) -> Callable | None:
+        """``estimate_cost(spec, options) -> Cost`` of the model, or None when it has none."""
+        module, _, name = self.cost.rpartition(":")
+        return getattr(importlib.import_module(module or self.module), name, None)
 
 
 MODELS: dict[str, ModelEntry] = {
@@ -47,13 +54,17 @@ MODELS: dict[str, ModelEntry] = {
     "flywheel-sizing": ModelEntry("engines.rigid_shaft.flywheel_sizing", "FlywheelSizingOptions", "run_flywheel_sizing",
                                   "flywheel inertia for a target cyclic irregularity"),
     "frequency": ModelEntry("engines.torsion.response", "FrequencyOptions", "run_frequency",
-                            "equivalent torsional model, forced response in the frequency domain at one speed"),
+                            "equivalent torsional model, forced response in the frequency domain at one speed",
+                            "engines.torsion.cost:estimate_frequency_cost"),
     "frequency-sweep": ModelEntry("engines.torsion.sweep", "FrequencySweepOptions", "run_frequency_sweep",
-                                  "torsional response against engine speed, critical speeds, Campbell data"),
+                                  "torsional response against engine speed, critical speeds, Campbell data",
+                                  "engines.torsion.cost:estimate_sweep_cost"),
     "mbs": ModelEntry("engines.cranktrain_mbs.steady", "MbsOptions", "run_mbs",
-                      "multibody simulation started in steady state"),
+                      "multibody simulation started in steady state",
+                      "engines.cranktrain_mbs.cost:estimate_steady_cost"),
     "mbs-runup": ModelEntry("engines.cranktrain_mbs.runup", "RunupOptions", "run_mbs_runup",
-                            "multibody run-up over speed: transient torsional response"),
+                            "multibody run-up over speed: transient torsional response",
+                            "engines.cranktrain_mbs.cost:estimate_runup_cost"),
     "compare": ModelEntry("engines.studies.compare", "CompareOptions", "run_compare",
                           "kinetostatic, analytic, MBS and frequency side by side with the Table-14 metric"),
     "balance": ModelEntry("engines.kinetostatic.balance_model", "BalanceOptions", "run_balance",
@@ -101,6 +112,13 @@ def model_options(name: str, options: dict | None):
         raise KeyError(f"unknown model {name!r}; known: {', '.join(MODELS)}")
     options_class, _ = MODELS[name].load()
     return parse_options(options_class, options)
+
+
+def estimate_cost(name: str, spec: Cranktrain, parsed) -> Cost:
+    """The cost (:class:`~engines.core.cost.Cost`) of running model ``name`` on ``spec`` with the parsed options;
+    a model without its own estimate gets :func:`engines.core.cost.generic_estimate` (from option names)."""
+    function = MODELS[name].cost_function()
+    return function(spec, parsed) if function is not None else generic_estimate(spec, parsed)
 
 
 def run_model(

@@ -14,7 +14,9 @@ variable                   default                         meaning
 ``CRANKSIM_MAX_BODY_BYTES``  2000000                       larger request bodies get 413
 ``CRANKSIM_MAX_QUEUED``    1000                            queued jobs at most; a submit beyond gets 429
 ``CRANKSIM_MAX_DATA_MB``   10000                           data quota: oldest finished results dropped first (0: none)
-``CRANKSIM_MAX_JOB_MEMORY_MB`` 4096                        OS memory limit of each worker process (0: none)
+``CRANKSIM_MAX_JOB_MEMORY_MB`` 4096                        memory limit of each worker process (0: none): the OS
+                                                           limit, and the estimate of a job is checked against it
+``CRANKSIM_MAX_SWEEP_POINTS``  20000                       points of one sweep at most (422 above)
 ``CRANKSIM_CANCEL_GRACE_S``  1.0                           time a cancelled job may take to stop by itself
 ``CRANKSIM_FRONTEND_DIR``  the installed ``frontend``      static files served at ``/`` (must hold index.html)
 ``CRANKSIM_TEST_MODELS``   false                           TEST ONLY: registers the ``test-sleep`` model
@@ -49,9 +51,17 @@ class Settings(BaseSettings):
     MAX_QUEUED: int = Field(default=1000, ge=1)
     MAX_DATA_MB: float = Field(default=10_000.0, ge=0)
     MAX_JOB_MEMORY_MB: float = Field(default=4096.0, ge=0)
+    MAX_SWEEP_POINTS: int = Field(default=20_000, ge=1)
     CANCEL_GRACE_S: float = Field(default=1.0, ge=0)
     FRONTEND_DIR: Path | None = None  # None: the design page installed with the package (frontend.directory())
     TEST_MODELS: bool = False
+
+    @property
+    def limits(self):
+        """What a job's estimated cost is held to at submit (:mod:`backend.jobs.limits`)."""
+        from backend.jobs.limits import Limits
+
+        return Limits(self.MAX_STEPS, self.MAX_JOB_MEMORY_MB, self.MAX_SWEEP_POINTS)
 
     @property
     def cors_origins(self) -> list[str]:

@@ -10,7 +10,7 @@ module         job
 ``lifeline``   workers end with the server (parent-death signals, watchdog, leftovers killed at start)
 ``preload``    imported first by the forkserver only: it dies with the server
 ``submit``     from a request to a stored job (checks, limits, hash, reuse) and the public job form
-``limits``     estimated integrator steps of a job, checked against MAX_STEPS before it is queued
+``limits``     a job's cost estimate (steps, memory, points) held to the settings before it is queued
 ``hashing``    canonical JSON and the content hash used to reuse stored results
 ``testing``    TEST ONLY: a slow model registered when CRANKSIM_TEST_MODELS is set
 =============  ==================================================================================

@@ -6,12 +6,12 @@ from datetime import UTC, datetime
 
 from backend.core.errors import ApiError, spec_error
 from backend.jobs.hashing import canonical_json, content_hash, normalised_options
-from backend.jobs.limits import check_steps
+from backend.jobs.limits import Limits, over_limits
 from backend.jobs.store import JobRecord, JobStore, QueueFull
 from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
 from engines.description.cranktrain import from_dict, to_dict
 from engines.description.errors import SpecError
-from engines.models import available_models, model_options
+from engines.models import available_models, estimate_cost, model_options
 
 RETRY_AFTER_S = 10  # Retry-After of a submit refused because the queue is full.
 
@@ -24,8 +24,9 @@ class Prepared:
     hash: str
 
 
-def prepare(body: JobCreate, max_steps: int) -> Prepared:
-    """Check a request; ApiError 422 naming the field (``model``, ``spec.<path>``, ``options.<key>``)."""
+def prepare(body: JobCreate, limits: Limits) -> Prepared:
+    """Check a request; ApiError 422 naming the field (``model``, ``spec.<path>``, ``options.<key>``), or the
+    options that put its estimated cost over ``limits`` (:mod:`backend.jobs.limits`)."""
     models = available_models()
     if body.model not in models:
         message = f"must be one of {', '.join(models)}, got {body.model!r}"
@@ -40,10 +41,13 @@ def prepare(body: JobCreate, max_steps: int) -> Prepared:
         raise spec_error(err) from None
     except (TypeError, ValueError, KeyError) as err:
         raise ApiError(422, f"options: {err}", [{"path": "options", "message": str(err)}]) from None
-    too_many = check_steps(spec, parsed, max_steps)
-    if too_many is not None:
-        path, message = too_many
-        raise ApiError(422, f"{path}: {message}", [{"path": path, "message": message}])
+    try:
+        over = over_limits(estimate_cost(body.model, spec, parsed), limits)
+    except SpecError as err:  # e.g. a sweep parameter path the description does not have
+        raise spec_error(err) from None
+    if over:
+        path, message = over[0]
+        raise ApiError(422, f"{path}: {message}", [{"path": p, "message": m} for p, m in over])
     spec_dict = to_dict(spec)
     try:
         options_norm = normalised_options(parsed, body.options)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines.core import options as opt
+from engines.core.cost import FLOAT_BYTES, Cost
 from engines.core.results import ModelResult
 from engines.core.signals import free_force_scalars, torque_scalars
 from engines.core.units import rpm_to_rad_s
@@ -88,3 +89,14 @@ def crank_moments_nm(spec: Cranktrain, shaft_deg: np.ndarray, speed_rpm: float |
     forces = cylinder_forces(spec, shaft_deg, omega, 0.0, gas_force_n(spec, shaft_deg, speed))
     return forces.crank_moment_nm
 
+
+
+KINETOSTATIC_SERIES = (9, 20)  # Reported curves: this many, plus this many per cylinder (measured on the presets).
+
+
+def estimate_cost(spec: Cranktrain, options: KinetostaticOptions) -> Cost:
+    """No time steps; the reported curves over the grid, and about twice their bytes while they are built."""
+    points = round(spec.cycle_deg / options.step_deg)
+    values = points * (KINETOSTATIC_SERIES[0] + KINETOSTATIC_SERIES[1] * spec.n_cylinders)
+    return Cost(bytes=2.0 * FLOAT_BYTES * values, values=values, note=f"{points} angles x {spec.n_cylinders} cylinders",
+                bytes_options=("options.step_deg",))

@@ -33,6 +33,7 @@ from scipy.optimize import brentq
 
 from engines.core import loads
 from engines.core import options as opt
+from engines.core.cost import Cost
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
 from engines.core.units import rad_s_to_rpm
@@ -397,3 +398,19 @@ def run_analytic(spec: Cranktrain, options: AnalyticOptions | None = None, progr
     if isinstance(solution, ModelResult):
         return solution
     return dynamic_result(spec, solution, options)
+
+
+ANALYTIC_SERIES = (11, 14)  # Reported curves: this many, plus this many per cylinder (measured on the presets).
+FINE_POINT_BYTES = 80  # Working bytes per fine-grid point and refinement step at MAX_REFINEMENT, an upper bound:
+# measured 65-97 for thesis-4cyl-gas (refined fully near its critical speed), 8-14 for thesis-2cyl-gas (barely).
+
+
+def estimate_cost(spec: Cranktrain, options: AnalyticOptions) -> Cost:
+    """No time steps; the fine grid (refined up to MAX_REFINEMENT times near the critical speed) and the curves."""
+    from engines.rigid_shaft.energy import MAX_REFINEMENT
+
+    points = round(spec.cycle_deg / options.step_deg)
+    fine = points * max(1, math.ceil(options.step_deg / FINE_STEP_DEG - 1e-9))
+    values = points * (ANALYTIC_SERIES[0] + ANALYTIC_SERIES[1] * spec.n_cylinders)
+    return Cost(bytes=fine * MAX_REFINEMENT * FINE_POINT_BYTES, values=values,
+                note=f"{fine} fine angles refined up to {MAX_REFINEMENT} times", bytes_options=("options.step_deg",))

@@ -25,6 +25,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from engines.core import options as opt
+from engines.core.cost import Cost
 from engines.core.results import ModelResult, failed
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
@@ -188,3 +189,14 @@ def run_flywheel_sizing(spec: Cranktrain, options: FlywheelSizingOptions | None 
 
 class _Cancelled(Exception):
     """The progress callback asked to stop."""
+
+
+SOLUTIONS_HELD = 4  # Analytical solutions' worth of arrays the root finding holds at once (measured 2.6-4.4).
+
+
+def estimate_cost(spec: Cranktrain, options: FlywheelSizingOptions) -> Cost:
+    """The analytical dynamics' estimate, several solutions held at once by the root finding."""
+    from engines.rigid_shaft.analytic import estimate_cost as analytic_cost
+
+    one = analytic_cost(spec, AnalyticOptions(step_deg=options.step_deg, start_deg=options.start_deg))
+    return replace(one, bytes=SOLUTIONS_HELD * one.bytes, note=f"{SOLUTIONS_HELD} x ({one.note})")

@@ -10,11 +10,12 @@ the free forces and the torque; the equivalent torsional model in the frequency 
 section moments (the kinetostatic model has no shaft torsion).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from engines.core import options as opt
+from engines.core.cost import FLOAT_BYTES, Cost
 from engines.core.results import ModelResult, failed
 from engines.cranktrain_mbs.accuracy import choose_steps
 from engines.cranktrain_mbs.options import MbsOptions
@@ -125,3 +126,23 @@ def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progres
     series = {"shaft_deg": grid, "models": curves}
     report(1.0, "done")
     return ModelResult(model="compare", spec=spec, scalars=scalars, series=series, warnings=warnings)
+
+
+def estimate_cost(spec: Cranktrain, options: CompareOptions) -> Cost:
+    """The four models' estimates on the MBS grid, one after another: their steps, the largest run's memory
+    and every result (kept to the end)."""
+    from engines.core.cost import total
+    from engines.cranktrain_mbs.cost import estimate_steady_cost
+    from engines.kinetostatic.model import estimate_cost as kinetostatic_cost
+    from engines.rigid_shaft.analytic import estimate_cost as analytic_cost
+    from engines.torsion.cost import estimate_frequency_cost
+
+    mbs_options = MbsOptions(steps_per_rev=options.steps_per_rev, settle_cycles=options.settle_cycles,
+                             rho_inf=options.rho_inf, error_estimate=options.error_estimate)
+    mbs = estimate_steady_cost(spec, mbs_options)
+    step_deg = 360.0 / choose_steps(spec, options.steps_per_rev, spec.speed_rpm, options.rho_inf).steps_per_rev
+    parts = [mbs, kinetostatic_cost(spec, KinetostaticOptions(step_deg=step_deg)),
+             analytic_cost(spec, AnalyticOptions(step_deg=step_deg)),
+             estimate_frequency_cost(spec, FrequencyOptions(harmonics=options.harmonics, step_deg=step_deg))]
+    whole = total(parts, note=f"mbs: {mbs.note}")
+    return replace(whole, bytes=whole.bytes + FLOAT_BYTES * whole.values)  # the largest run, and every result kept

@@ -147,6 +147,17 @@ def default_workers() -> int:
     return os.cpu_count() or 1
 
 
+def check_executor(kind: str) -> None:
+    """SpecError naming ``executor`` when the executor asked for cannot be had here (checked at submit)."""
+    if kind == "dask" and not os.environ.get(DASK_ENV, "").strip():
+        raise SpecError("executor", f"'dask' needs the scheduler address in {DASK_ENV}")
+    if kind == "dask" or (kind == "auto" and os.environ.get(DASK_ENV, "").strip()):
+        import importlib.util
+
+        if importlib.util.find_spec("dask") is None or importlib.util.find_spec("distributed") is None:
+            raise SpecError("executor", "'dask' needs dask.distributed installed (pip install 'cranksim[dask]')")
+
+
 def make_executor(options, n_points: int) -> tuple[object, list[str]]:
     """The executor the options ask for, and warnings about a fallback."""
     address = os.environ.get(DASK_ENV, "").strip()

@@ -47,12 +47,13 @@ from itertools import product
 
 import numpy as np
 
+from engines.core.cost import Cost
 from engines.core.results import ModelResult
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain, from_dict, to_dict
 from engines.description.errors import SpecError
 from engines.models import MODELS
-from engines.studies.executors import WorkerDied, make_executor
+from engines.studies.executors import WorkerDied, check_executor, make_executor
 
 MAX_POINTS = 20000  # Most points one sweep runs.
 IN_FLIGHT_PER_WORKER = 2  # Points submitted ahead per worker (keeps cancellation and crash recovery cheap).
@@ -66,6 +67,8 @@ METRICS = (  # Built-in metrics; any other name is looked up among the model's s
     "differences",
 )
 ROW_STATUSES = ("succeeded", "failed", "cancelled")  # Status of one point.
+COST_SAMPLES = 16  # Points whose cost is estimated (evenly spread over the sweep, first and last included).
+ROW_CELL_BYTES = 100  # A cell of the rows table in memory (a dict entry and its Python object), measured ~90.
 _PATH_PART = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
 
 
@@ -121,6 +124,40 @@ def _split_path(path: str) -> list:
         keys.append(match.group(1))
         keys += [int(i) for i in re.findall(r"\[(\d+)\]", match.group(2))]
     return keys
+
+
+def check_path(path: str) -> None:
+    """SpecError naming ``options.parameters.<path>`` unless ``path`` names a declared field of the description
+    (objects by name, lists of objects and per-section lists by ``[index]``); indices are checked against the
+    description itself when the points are made (:func:`set_path`)."""
+    where = f"options.parameters.{path}"
+    keys = _split_path(path)
+    cls, info = Cranktrain, None
+    for depth, key in enumerate(keys):
+        if isinstance(key, int):
+            if info is None or info.kind not in ("objects", "numbers") or isinstance(keys[depth - 1], int):
+                raise SpecError(where, f"[{key}]: only a list of objects or of numbers takes an index")
+            cls = info.cls if info.kind == "objects" else None
+            continue
+        if cls is None:
+            raise SpecError(where, f"'{key}': {keys[depth - 1]!r} has no fields")
+        declared = {f.name: i for f, i in fd.declared(cls)}
+        if key not in declared:
+            raise SpecError(where, f"'{key}' is not a field of {cls.__name__}; fields: {', '.join(declared)}")
+        info = declared[key]
+        cls = info.cls if info.kind == "object" else None
+        if info.kind == "objects" and depth + 1 < len(keys) and not isinstance(keys[depth + 1], int):
+            raise SpecError(where, f"'{key}' is a list: name one item, e.g. {key}[0]")
+
+
+def grid_size(parameters) -> int:
+    """Points of the full grid of ``{path: values}`` (every path and its values checked, nothing expanded)."""
+    if not isinstance(parameters, dict) or not parameters:
+        raise SpecError("options.parameters", "must be an object {path: values} with at least one path")
+    for path in parameters:
+        _split_path(path)
+        check_path(path)
+    return math.prod(len(expand_values(p, v)) for p, v in parameters.items())
 
 
 def set_path(data: dict, path: str, value) -> None:
@@ -207,6 +244,35 @@ class SweepOptions:
                 raise SpecError(f"metrics[{i}]", "must be a non-empty string")
         if "differences" in self.metrics and self.model != "compare":
             raise SpecError("metrics", f"'differences' is the Table-14 metric of model 'compare', not {self.model!r}")
+        try:
+            self._check_paths()
+        except SpecError as err:  # the helpers name options.<...>; parse_options adds that prefix itself
+            raise SpecError(err.field.removeprefix("options."), err.message) from None
+        from engines.models import model_options
+
+        try:
+            model_options(self.model, self.model_options)
+        except SpecError as err:  # named options.<key> by parse_options
+            raise SpecError(f"model_options.{err.field.removeprefix('options.')}", err.message) from None
+        check_executor(self.executor)
+
+    def _check_paths(self) -> None:
+        if self.parameters is not None:
+            count = grid_size(self.parameters)
+            if count > MAX_POINTS:
+                raise SpecError("parameters", f"the grid has {count} points, more than {MAX_POINTS}")
+            return
+        for i, point in enumerate(self.points):
+            for path in point:
+                try:
+                    check_path(path)
+                except SpecError as err:
+                    raise SpecError(f"points[{i}].{path}", err.message) from None
+
+    @property
+    def count(self) -> int:
+        """Points of the sweep."""
+        return len(self.points) if self.points is not None else grid_size(self.parameters)
 
     def point_list(self) -> list[dict]:
         """The points of the sweep, ``[{path: value}]``."""
@@ -498,3 +564,43 @@ def run_sweep(
     return ModelResult(model="sweep", spec=spec, scalars=scalars, series=series, message=message,
                        warnings=warnings)
 
+
+
+def estimate_cost(spec: Cranktrain, options: SweepOptions) -> Cost:
+    """Points x the cost of a point: the model's own estimate at up to :data:`COST_SAMPLES` points spread over the
+    sweep (first and last included), their mean steps times the points; memory: the costliest point (each runs in
+    its own process) or the rows table, whichever is larger. SpecError for a path the description lacks."""
+    from engines.models import estimate_cost as model_cost
+    from engines.models import model_options
+
+    points = options.point_list()
+    count = len(points)
+    picks = sorted({round(k * (count - 1) / max(COST_SAMPLES - 1, 1)) for k in range(min(COST_SAMPLES, count))})
+    parsed = model_options(options.model, options.model_options)
+    base = to_dict(spec)
+    costs = []
+    for index in picks:
+        data = copy.deepcopy(base)
+        for path, value in points[index].items():
+            set_path(data, path, value)
+        try:
+            variant = from_dict(data)
+        except SpecError:
+            continue  # this point fails at once when the sweep runs
+        costs.append(model_cost(options.model, variant, parsed))
+    columns = len(points[0]) + 4 + 2 * len(options.metrics)
+    rows = count * columns
+    if not costs:
+        return Cost(values=rows, bytes=ROW_CELL_BYTES * rows, points=count, note=f"{count} points that all fail")
+    steps = count * sum(c.steps for c in costs) / len(costs)
+    worst = max(costs, key=lambda c: (c.steps, c.peak_bytes))
+    return Cost(steps=steps, bytes=max(max(c.peak_bytes for c in costs), ROW_CELL_BYTES * rows), values=rows,
+                note=f"{count} points x about {steps / count:.3g} steps ({worst.note})", points=count, per_point=worst,
+                steps_options=(*_in_model_options(worst.steps_options), "options.parameters"),
+                bytes_options=(*_in_model_options(max(costs, key=lambda c: c.peak_bytes).bytes_options),
+                               "options.parameters"))
+
+
+def _in_model_options(paths: tuple[str, ...]) -> tuple[str, ...]:
+    """A point model's option paths as the sweep's: ``options.x`` -> ``options.model_options.x``."""
+    return tuple(p.replace("options.", "options.model_options.", 1) for p in paths)

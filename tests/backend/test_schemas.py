@@ -6,8 +6,9 @@ import pytest
 
 import engines.description.cranktrain as description
 from backend.core.errors import loc_path
-from backend.jobs.limits import check_steps, estimate_steps
+from backend.jobs.limits import Limits, over_limits
 from backend.schemas.description import MIRRORS
+from engines.core.cost import generic_estimate
 from engines.presets import preset
 
 
@@ -50,16 +51,12 @@ class Opts:
         self.__dict__.update(kw)
 
 
-def test_step_estimates():
+def test_generic_step_estimate():
+    """A model without its own estimate (the test model) gets one from its option names."""
     spec = preset("thesis-2cyl-gas")
-    steps, path, _ = estimate_steps(spec, Opts(steps_per_rev=400, settle_cycles=2, cycles=1))
-    assert steps == pytest.approx(400 * 3 * 2) and path == "options.steps_per_rev"
-    steps, _, _ = estimate_steps(spec, Opts(steps_per_rev=100, speed_from_rpm=1000, speed_to_rpm=3000,
-                                            rate_rpm_per_s=1000))
-    assert steps == pytest.approx(100 * 2 * (2000 / 60))  # 2 s at a mean 2000 rpm
-    steps, path, _ = estimate_steps(spec, Opts(speed_from_rpm=1000, speed_to_rpm=7000, speed_step_rpm=0.001))
-    assert path == "options.speed_step_rpm" and steps == pytest.approx(6e6 + 1)
-    assert estimate_steps(spec, Opts(step_deg=0.5)) is None
-    path, message = check_steps(spec, Opts(steps_per_rev=1e6, cycles=10), 5_000_000)
+    cost = generic_estimate(spec, Opts(steps_per_rev=400, settle_cycles=2, cycles=1))
+    assert cost.steps == pytest.approx(400 * 3 * 2) and cost.steps_options == ("options.steps_per_rev",)
+    assert generic_estimate(spec, Opts(step_deg=0.5)).steps == 0
+    (path, message), = over_limits(generic_estimate(spec, Opts(steps_per_rev=1e6, cycles=10)), Limits(5_000_000))
     assert path == "options.steps_per_rev" and "CRANKSIM_MAX_STEPS" in message
-    assert check_steps(spec, Opts(steps_per_rev=400, cycles=1), 5_000_000) is None
+    assert over_limits(generic_estimate(spec, Opts(steps_per_rev=400, cycles=1)), Limits(5_000_000)) == []

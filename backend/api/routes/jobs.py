@@ -28,7 +28,7 @@ def _job(store: JobStore, job_id: str) -> JobRecord:
 @router.post("", status_code=202, response_model=JobCreated, responses=responses(413, 422, 429))
 def create_job(body: JobCreate, response: Response, store: StoreDep, runner: RunnerDep, settings: SettingsDep):
     """Queue a model run; an identical earlier request's stored result is reused (a new job, already succeeded)."""
-    job = submit(store, prepare(body, settings.MAX_STEPS), settings.MAX_QUEUED)
+    job = submit(store, prepare(body, settings.limits), settings.MAX_QUEUED)
     if job.status == "queued":
         runner.wake()
     response.headers["Location"] = f"/api/jobs/{job.id}"

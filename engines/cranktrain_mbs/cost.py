@@ -1,0 +1,83 @@
+"""Cost estimates of the multibody models (``mbs``, ``mbs-runup``), see :mod:`engines.core.cost`.
+
+Steps: the step the run will take (``steps_per_rev = "auto"`` resolved by the same chooser the run uses,
+:func:`engines.cranktrain_mbs.accuracy.choose_steps`) over the simulated time, the error estimate's run at
+half the step included. Memory: the integrator stores every step, ``t, q, v, a, lam`` (``1 + 3 n + m``
+floats for ``n`` coordinates and ``m`` constraints of the assembled system); the result builders, the
+consistent reactions and the stacking of the stored rows hold a few times that at the peak
+(``ROW_COPIES``, measured). The steady run starts from the analytical dynamics, whose memory may be the larger.
+"""
+
+import math
+
+from engines.core.cost import FLOAT_BYTES, Cost
+from engines.core.units import revolution_s
+from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
+from engines.description.cranktrain import Cranktrain
+
+ROW_COPIES = 4.0  # Peak bytes of a steady run over the bytes of its stored rows (measured 3.3-4.3).
+RUNUP_ROW_COPIES = 2.5  # The same for a run-up, whose segments are concatenated once (measured 2.2).
+CONSTANT_SPEED_STEPS = 400  # steps_per_rev "auto" with constant_speed (steady.run_mbs).
+STEADY_SERIES = (7, 9)  # Reported curves: this many, plus this many per cylinder (measured on the presets).
+RUNUP_CURVES_PER_SECTION = 2  # Window curves per section (moment and twist amplitudes), one row per working cycle.
+
+
+def row_floats(spec: Cranktrain) -> int:
+    """Floats the integrator stores per step for the description's multibody system: ``1 + 3 n + m``."""
+    from engines.cranktrain_mbs.assembly import build_model
+
+    assembly = build_model(spec, spec.omega_rad_s).system.assemble()
+    return 1 + 3 * assembly.n + assembly.m
+
+
+def steady_steps_per_rev(spec: Cranktrain, options: MbsOptions) -> int:
+    """The steps per revolution the steady run will take ("auto" resolved as the run resolves it)."""
+    from engines.cranktrain_mbs.accuracy import choose_steps
+
+    if options.constant_speed:
+        return CONSTANT_SPEED_STEPS if options.steps_per_rev == "auto" else int(options.steps_per_rev)
+    return choose_steps(spec, options.steps_per_rev, spec.speed_rpm, options.rho_inf,
+                        options.stiffness_factor).steps_per_rev
+
+
+def estimate_steady_cost(spec: Cranktrain, options: MbsOptions) -> Cost:
+    """``mbs``: steps_per_rev x (settle_cycles + cycles) working cycles, x 3 with the error estimate."""
+    from engines.cranktrain_mbs.steady import RUN_MARGIN
+    from engines.rigid_shaft.analytic import AnalyticOptions
+    from engines.rigid_shaft.analytic import estimate_cost as analytic_cost
+
+    per_rev = steady_steps_per_rev(spec, options)
+    revs = options.total_cycles * spec.cycle_deg / 360.0
+    run = per_rev * revs * (1.0 + RUN_MARGIN)
+    runs = 3 if options.error_estimate else 1  # the run, and the run at half the step (twice the steps)
+    steps = run * runs
+    reported = per_rev * round(spec.cycle_deg / 360.0) * options.cycles
+    values = reported * (STEADY_SERIES[0] + STEADY_SERIES[1] * spec.n_cylinders)
+    chosen = f"{per_rev} (auto)" if options.steps_per_rev == "auto" else f"{per_rev}"
+    note = (f"steps_per_rev {chosen} x {revs:g} rev ({options.settle_cycles} + {options.cycles} cycles)"
+            + (" x 3 (error estimate at half the step)" if runs == 3 else ""))
+    which = ("options.steps_per_rev", "options.settle_cycles", "options.cycles")
+    rows = ROW_COPIES * FLOAT_BYTES * row_floats(spec) * steps
+    start = 0.0 if options.constant_speed else analytic_cost(spec, AnalyticOptions()).bytes  # the steady-state start
+    return Cost(steps=steps, bytes=max(rows, start), values=values, note=note, steps_options=which,
+                bytes_options=which)
+
+
+def estimate_runup_cost(spec: Cranktrain, options: RunupOptions) -> Cost:
+    """``mbs-runup``: the run-up's duration over its constant time step (:func:`runup.runup_step`)."""
+    from engines.cranktrain_mbs.runup import runup_cycles, runup_step
+
+    if options.mode == "reduced_load":
+        duration, which = options.max_time_s, "options.max_time_s"
+    else:
+        duration, which = (options.speed_to_rpm - options.speed_from_rpm) / options.rate_rpm_per_s, \
+            "options.rate_rpm_per_s"
+    step, _, _ = runup_step(spec, options)
+    steps = math.ceil(duration / step)
+    per_rev = revolution_s(options.speed_from_rpm) / step
+    values = max(runup_cycles(spec, options), 1.0) * (1 + RUNUP_CURVES_PER_SECTION * max(spec.n_cylinders - 1, 1))
+    note = f"{duration:.4g} s / time step {step:.3g} s ({per_rev:.0f} steps per revolution at the start)"
+    options_named = ("options.steps_per_rev_at_start", which)
+    return Cost(steps=steps, bytes=RUNUP_ROW_COPIES * FLOAT_BYTES * row_floats(spec) * steps, values=values,
+                note=note, steps_options=options_named, bytes_options=options_named)
+
