@@ -112,7 +112,7 @@ function headerRow(columns) {
 
 /** Fill the spec's crankshaft lists to full length (sections n-1, cranks n) so each has a row. */
 export function expandCrankshaft(spec) {
-  const n = spec.cylinders.length;
+  const n = spec.throws?.length || spec.cylinders.length; // one crank per throw when cylinders share throws
   const cs = spec.crankshaft ?? (spec.crankshaft = {});
   const fit = (list, len, fallback) => {
     const items = Array.isArray(list) ? list : list === undefined ? [] : [list];

@@ -10,6 +10,8 @@ import { Runs, downloadText, slug } from "./runs.js";
 import { differenceRows } from "./results.js";
 import { renderDerived, renderDifferences } from "./tables.js";
 import { decodeSetup, encodeSetup, saveSetup, loadStoredSetup } from "./share.js";
+import { drawEngine } from "./engine.js";
+import { drawBearingPlots, renderOrderTable } from "./balance.js";
 
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
 const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is asked.
@@ -45,6 +47,7 @@ function setSpec(spec, options) {
   renderGasTables($("#gas-tables"), state, changed);
   form.fill(state);
   updateSectionSelects();
+  drawEngine($("#engine-drawing"), state.spec);
   scheduleValidate(0);
   persist();
 }
@@ -55,6 +58,7 @@ function changed(path = "") {
   if (path === "gas.kind") renderGasTables($("#gas-tables"), state, changed);
   form.fill(state);
   if (path.startsWith("cylinders")) updateSectionSelects();
+  drawEngine($("#engine-drawing"), state.spec);
   scheduleValidate();
   persist();
 }
@@ -194,6 +198,9 @@ function redraw() {
   const sweepOptions = { ...(sweep?.options ?? {}), ...(state.options["frequency-sweep"] ?? {}) };
   drawResults(visible, { section: $("#section-select").value, sweepSection: $("#sweep-section-select").value, options: sweepOptions,
     cycleDeg: cycleDeg(), legendEl: $("#angle-legend"), difference: $("#difference-view").checked });
+  const loads = [...visible].reverse().find((r) => ["balance", "kinetostatic", "mbs"].includes(r.model));
+  drawBearingPlots(loads, $("#plot-main-bearings"), $("#plot-big-ends"));
+  renderOrderTable($("#orders-body"), [...visible].reverse().find((r) => ["balance", "kinetostatic"].includes(r.model)));
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
 }

@@ -9,6 +9,7 @@ export const UNITS = {
   kg: { label: "kg", toSI: (v) => v, fromSI: (v) => v },
   g: { label: "g", toSI: (v) => v / 1000, fromSI: (v) => v * 1000 },
   kgm2: { label: "kg m²", toSI: (v) => v, fromSI: (v) => v },
+  kgmm: { label: "kg mm", toSI: (v) => v / 1000, fromSI: (v) => v * 1000 },
   knm_rad: { label: "kNm/rad", toSI: (v) => v * 1000, fromSI: (v) => v / 1000 },
   nms_rad: { label: "Nm s/rad", toSI: (v) => v, fromSI: (v) => v },
   nm: { label: "Nm", toSI: (v) => v, fromSI: (v) => v },
