@@ -29,6 +29,7 @@ import numpy as np
 import scipy.optimize
 
 from engines.core import options as opt
+from engines.core.cost import Cost
 from engines.core.results import ModelResult, failed
 from engines.core.units import rpm_to_rad_s
 from engines.description import fields as fd
@@ -195,3 +196,18 @@ def run_damper_design(spec: Cranktrain, options: DamperDesignOptions | None = No
     if progress is not None:
         progress(1.0, "done")
     return ModelResult(model="damper-design", spec=spec, scalars=scalars, series=series, warnings=list(model.notes))
+
+
+def estimate_cost(spec: Cranktrain, options: DamperDesignOptions) -> Cost:
+    """The cost of the design: one response over speed held at a time (each evaluation of the search
+    repeats it on the same arrays), so its memory is that of the frequency sweep of the same speeds."""
+    from engines.torsion.cost import estimate_sweep_cost  # noqa: PLC0415
+    from engines.torsion.sweep import FrequencySweepOptions  # noqa: PLC0415
+
+    sweep = FrequencySweepOptions(speed_from_rpm=options.speed_from_rpm, speed_to_rpm=options.speed_to_rpm,
+                                  speed_step_rpm=options.speed_step_rpm, harmonics=options.harmonics,
+                                  frahme=options.frahme, inertia_model=options.inertia_model,
+                                  step_deg=options.step_deg)
+    one = estimate_sweep_cost(spec, sweep)
+    return Cost(bytes=one.bytes, values=one.values, note=f"damper search over {one.note}",
+                bytes_options=one.bytes_options)
