@@ -21,8 +21,9 @@ C (constant speed of the kinetostatic model) — the difference stays with a sti
 when the MBS runs with ``constant_speed=True``; T (torsion) — most of it vanishes with
 ``stiffness_factor=100``; S (static moments) — the section-moment difference against the frequency model
 with ``static_moments="exclude"`` (the V-Engine way, the thesis' reference) mostly vanishes with
-``"include"``; E (linearisation) — Frahme's constant inertia against the exact mean inertia in the
-eigen-analysis; D (numerical damping) — the period error of the integrator at the steps/rev used.
+``"include"``; E (linearisation) and D (numerical damping) on the free-vibration period of the free crank
+(Numerical Result 18, :func:`engines.studies.free_vibration.period_comparison`): E when Frahme's inertia in the
+frequency model, D when generalized-alpha's period error at the steps/rev used, moves the period by the share.
 
 Our gas curve is the shipped default, not the thesis' measured IAV data: every difference that involves
 the gas force (all MBS-kinetostatic differences of the gas cases, the section moments, the response
@@ -43,7 +44,7 @@ import numpy as np
 from engines.description.cranktrain import Cranktrain, Cylinder, Flywheel, Load, from_dict, to_dict
 from engines.presets import THESIS_CRANKSHAFT, firing_order_cylinders, preset
 from engines.studies.compare import SIGNIFICANT
-from engines.studies.free_vibration import THESIS_PERIOD_ERROR, free_vibration_period  # noqa: F401 (re-exported)
+from engines.studies.free_vibration import THESIS_PERIOD_ERROR, free_vibration_period, period_comparison  # noqa: F401
 
 CAUSE_SHARE = 0.25  # A variant explains a cause when it removes (T, S) or keeps (C) this share of the difference.
 STIFF_FACTOR = 100.0  # Thesis 5.4.9: crankshaft stiffness x 100 for the "rigid" MBS.
@@ -204,6 +205,7 @@ def table14_point(task: dict) -> dict:
         for model in ("frahme", "exact_mean", "crank_only"):
             eigen = run_model("frequency", spec, {"inertia_model": model})
             out[f"natural_frequency_{model}_hz"] = eigen.scalars["natural_frequencies_hz"][0]
+        out.update(period_comparison(spec, mbs, options.get("harmonics", 50)))  # Numerical Result 18, Figure 40
     return {"status": "succeeded", "message": "", "metrics": out, "wall_s": time.perf_counter() - started}
 
 
@@ -321,14 +323,36 @@ def table14_rows(rows: list[dict]) -> list[dict]:
                             "kinetostatic_value": row[f"section_moment{k}_exclude_ref"],
                             "mbs_amplitude": row[f"section_moment{k}_exclude_amp"]})
         if "natural_frequency" in thesis:
-            frahme, exact = row["natural_frequency_frahme_hz"], row["natural_frequency_exact_mean_hz"]
-            linearisation = abs(frahme / exact - 1)
-            summary.append({"case": label, "quantity": "natural_frequency", "relative_difference": linearisation,
-                            "letters": "E", "ours": f"{100 * linearisation:.1f}% E (+ D, study d)",
+            summary.append({"case": label, "quantity": "natural_frequency", **period_cell(row),
                             "thesis": _cell_text(*thesis["natural_frequency"]),
-                            "frahme_hz": frahme, "exact_mean_hz": exact,
+                            "frahme_hz": row["natural_frequency_frahme_hz"],
+                            "exact_mean_hz": row["natural_frequency_exact_mean_hz"],
                             "crank_only_hz": row["natural_frequency_crank_only_hz"]})
     return summary
+
+
+def period_cell(row: dict) -> dict:
+    """The natural-frequency cell as the thesis' Numerical Result 18: the free-vibration period of the free crank in
+    shaft degrees, MBS against the frequency model with the crank inertia alone (the thesis' kinetostatic model),
+    difference, MBS amplitude (the MBS value) and |difference| / MBS value; letters E (Frahme's inertia in the
+    frequency model moves its period by at least CAUSE_SHARE of the difference) and D (generalized-alpha's period
+    error at the MBS step does)."""
+    mbs, ref = row.get("free_period_mbs_deg"), row.get("free_period_ref_deg")
+    if mbs is None or ref is None or not (math.isfinite(mbs) and math.isfinite(ref)):
+        return {"relative_difference": None, "letters": "", "ours": f"- ({row.get('free_period_status', 'no period')})"}
+    difference = mbs - ref
+    letters = []
+    if abs(row["free_period_frahme_deg"] - ref) >= CAUSE_SHARE * abs(difference):
+        letters.append("E")
+    if abs(row["free_period_integrator_error"]) * mbs >= CAUSE_SHARE * abs(difference):
+        letters.append("D")
+    rel = abs(difference) / mbs
+    return {"relative_difference": rel, "letters": " ".join(letters), "ours": _cell_text(rel, " ".join(letters)),
+            "mbs_value": mbs, "kinetostatic_value": ref, "difference": difference, "mbs_amplitude": mbs,
+            "unit": "deg", "frahme_period_deg": row["free_period_frahme_deg"],
+            "mbs_local_period_deg": [row["free_period_mbs_local_min_deg"], row["free_period_mbs_local_max_deg"]],
+            "eigen_period_deg": {m: row[f"free_period_eigen_{m}_deg"] for m in ("crank_only", "frahme", "exact_mean")},
+            "integrator_period_error": row["free_period_integrator_error"]}
 
 
 def mass_force_checks() -> list[dict]:
@@ -438,10 +462,20 @@ def summary_text(out: dict) -> str:
                       _fmt(r.get("constant_speed_rel", r.get("with_static_moments_rel"))),
                       _fmt(r.get("mbs_value"), 2, False), _fmt(r.get("kinetostatic_value"), 2, False),
                       _fmt(r.get("mbs_amplitude"), 2, False)] for r in out["table14"]])
-    lines += ["  letters: C constant speed, T torsion, S static moments, E linearisation (Frahme vs exact mean"
-              " inertia), D numerical damping; '?' a significant difference no variant explains;",
+    lines += ["  letters: C constant speed, T torsion, S static moments, E linearisation (Frahme's inertia in the"
+              " frequency model), D numerical damping (generalized-alpha's period error at the step); '?' a"
+              " significant difference no variant explains;",
               "  for section moments the 'const.-speed MBS' column holds the difference with static moments"
-              " included", ""]
+              " included; natural_frequency: period of the free vibration of the free crank in shaft deg (NR 18)"]
+    for r in out["table14"]:
+        if r["quantity"] == "natural_frequency" and r.get("mbs_value") is not None:
+            eigen = r["eigen_period_deg"]
+            lines += [f"  {r['case']}, free vibration (Figure 40): MBS {r['mbs_value']:.2f} deg (locally"
+                      f" {r['mbs_local_period_deg'][0]:.1f} to {r['mbs_local_period_deg'][1]:.1f}), frequency model"
+                      f" {r['kinetostatic_value']:.2f} deg (crank inertia; with Frahme's {r['frahme_period_deg']:.2f}),"
+                      f" eigenvalues {eigen['crank_only']:.2f} / {eigen['frahme']:.2f} deg (crank / Frahme);"
+                      " thesis 20.0 / 18.6 deg, eigenvalues 18.41 / 19.14 deg"]
+    lines += [""]
     lines += ["(c) Tables 11/12, low-inertia two-cylinder engine: share of the difference"]
     lines += _table(["case", "quantity", "by torsional vibration", "by rigid-body dynamics", "total"],
                     [[r["case"], r["quantity"], _fmt(r["by_torsional_vibration"]), _fmt(r["by_rigid_body_dynamics"]),
