@@ -2,6 +2,9 @@
 
 The computed vibration's period and decay come from the oscillatory eigenvalue of the step map, fitted to the
 samples (Prony); :func:`engines.cranktrain_mbs.accuracy.discrete_mode` gives the same numbers in closed form.
+
+And the free-vibration period of a steady state as the thesis measured it (5.4.3, Figures 39-40, Numerical
+Result 18): :func:`ringing_period`, :func:`crank_ringing_period` and :func:`period_comparison` (the Table-14 row).
 """
 
 import math
