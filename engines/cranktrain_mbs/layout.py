@@ -8,9 +8,9 @@
 - ``balance_shaft{i}``: one body per balance-shaft entry on ``shaft_bearing{i}`` beside the crank axis,
   its unbalance a point mass ``m e / e_b`` at ``e_b = min(r, J / (2 m e))`` and its inertia about its axis
   ``inertia_kgm2``. With ``constant_speed`` the driver ``shaft_drive{i}`` turns it at ``speed_ratio`` times
-  the crank speed; running free, a ratio of +1 is the exact gear ``theta_shaft - theta_crank1 = const``
-  (an AngularVelocityDriver of speed 0 to crank 1). Other ratios need a gear constraint
-  ``theta_i - ratio theta_j = const`` that engines.mbs does not have yet: they are refused then.
+  the crank speed; running free, the gear ``shaft_drive{i}`` (:class:`engines.mbs.GearJoint`,
+  ``theta_shaft - speed_ratio theta_crank1 = const``) drives it from crank 1, so its inertia (times the ratio
+  squared) joins the torsional chain there.
 - Loads: big-end load = the reaction of ``rod{k}`` (massless rod) or ``big_end{k}`` on the crank;
   main-bearing loads split each throw's ``bearing{j}`` reaction by the kinetostatic rule
   (:mod:`engines.kinetostatic.bearings`): big-end loads at their cylinders' axial positions, the rest
@@ -25,9 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines.description.cranktrain import Cranktrain
-from engines.description.errors import SpecError
 from engines.kinetostatic.bearings import split_matrices
-from engines.mbs import GROUND, AngularVelocityDriver, RevoluteJoint, RigidBody
+from engines.mbs import GROUND, AngularVelocityDriver, GearJoint, RevoluteJoint, RigidBody
 
 TINY_INERTIA_KGM2 = 1e-9  # Smallest inertia a body gets (its angle equation stays regular).
 
@@ -68,10 +67,6 @@ def add_balance_shafts(s, spec: Cranktrain, omega0: float, constant_speed: bool)
     r = spec.geometry.crank_radius_m
     bank1 = math.radians(spec.cylinders[0].bank_deg)
     for i, shaft in enumerate(spec.balancing.balance_shafts, start=1):
-        if not constant_speed and shaft.speed_ratio != 1:
-            raise SpecError(f"balancing.balance_shafts[{i - 1}].speed_ratio",
-                            "the MBS runs balance shafts of ratio other than +1 only with the option constant_speed"
-                            " (engines.mbs has no gear constraint yet)")
         u, ratio = shaft.unbalance_kgm, float(shaft.speed_ratio)
         e_b = min(r, shaft.inertia_kgm2 / (2.0 * u)) if u > 0.0 else 0.0
         mass = u / e_b if e_b > 0.0 else 0.0
@@ -90,8 +85,7 @@ def add_balance_shafts(s, spec: Cranktrain, omega0: float, constant_speed: bool)
         if constant_speed:
             s.add_joint(AngularVelocityDriver(f"shaft_drive{i}", body_i=f"balance_shaft{i}", body_j=GROUND, omega=w))
         else:
-            s.add_joint(AngularVelocityDriver(f"shaft_drive{i}", body_i=f"balance_shaft{i}", body_j="crank1",
-                                              omega=0.0))
+            s.add_joint(GearJoint(f"shaft_drive{i}", body_i=f"balance_shaft{i}", body_j="crank1", ratio=ratio))
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,8 @@ module                   job
 =======================  =========================================================================
 ``constants.py``         legal string flags and integer element codes (single source)
 ``bodies.py``            ``RigidBody`` (mass, inertia about the CoM, initial pose and velocity)
-``joints.py``            revolute, prismatic, fixed, angular-velocity driver, distance constraint
+``joints.py``            revolute, prismatic, fixed, angular-velocity driver, distance constraint,
+                         gear (``theta_i = ratio theta_j + theta0``)
 ``forces.py``            moment, rotational/translational spring-damper, point force; built-in
                          magnitude laws ``Ramp`` (time ramp) and ``Fourier`` (series of a body angle)
 ``kernels.py``           element residuals with analytic Jacobians and Hessians (shared source of
@@ -31,7 +32,7 @@ from .constants import GROUND
 from .forces import Fourier, Moment, PointForce, Ramp, RotationalSpringDamper, TranslationalSpringDamper
 from .generalized_alpha import chung_hulbert
 from .integrator import recover, simulate
-from .joints import AngularVelocityDriver, DistanceConstraint, FixedJoint, PrismaticJoint, RevoluteJoint
+from .joints import AngularVelocityDriver, DistanceConstraint, FixedJoint, GearJoint, PrismaticJoint, RevoluteJoint
 from .results import JointReaction, SimulationResult, SolverStatistics
 from .system import Assembly, MultibodySystem
 
@@ -41,6 +42,7 @@ __all__ = [
     "Assembly",
     "DistanceConstraint",
     "FixedJoint",
+    "GearJoint",
     "Fourier",
     "JointReaction",
     "Moment",

@@ -37,7 +37,8 @@ C_PRISMATIC = 1  # Relative angle locked + point on the body-i axis line: 2 equa
 C_FIXED = 2  # Coincident points + relative angle locked: 3 equations.
 C_ANGULAR_VELOCITY = 3  # theta_i - theta_j - omega t - theta0 = 0: 1 equation.
 C_DISTANCE = 4  # (|d|^2 - L^2) / (2 L) = 0, d between two points: 1 equation.
-CONSTRAINT_EQUATIONS = {C_REVOLUTE: 2, C_PRISMATIC: 2, C_FIXED: 3, C_ANGULAR_VELOCITY: 1, C_DISTANCE: 1}
+C_GEAR = 5  # theta_i - ratio * theta_j - theta0 = 0 (a gear pair or chain drive): 1 equation.
+CONSTRAINT_EQUATIONS = {C_REVOLUTE: 2, C_PRISMATIC: 2, C_FIXED: 3, C_ANGULAR_VELOCITY: 1, C_DISTANCE: 1, C_GEAR: 1}
 CONSTRAINT_PARAMETERS = 8  # Width of the float parameter row of a constraint element.
 
 # Integer codes of the force kernels (forces.py builds them, kernels.py evaluates them).

@@ -21,6 +21,7 @@ from .constants import (
     C_ANGULAR_VELOCITY,
     C_DISTANCE,
     C_FIXED,
+    C_GEAR,
     C_PRISMATIC,
     C_REVOLUTE,
     CONSTRAINT_PARAMETERS,
@@ -188,4 +189,30 @@ class DistanceConstraint(_Joint):
         return C_DISTANCE, _params(*self.point_i, *self.point_j, length)
 
 
-JOINT_TYPES = (RevoluteJoint, FixedJoint, PrismaticJoint, AngularVelocityDriver, DistanceConstraint)
+@dataclass(frozen=True)
+class GearJoint(_Joint):
+    """Gear pair (or chain, belt) between two bodies' angles: ``theta_i - ratio * theta_j - theta0 = 0``, 1 equation.
+
+    ``ratio`` is signed: body i turns ``ratio`` times as fast as body j (negative: in the opposite sense, an
+    external gear pair). ``theta0=None`` takes the initial value of ``theta_i - ratio * theta_j``. The joint
+    carries no force and no moment about a fixed point of its own: only the moments on the two angles (the
+    bodies need their own bearings). The reaction is the moment [Nm] the gear exerts on body i (reported as M,
+    with Fx = Fy = 0); on body j it exerts ``-ratio`` times that, so the two powers cancel.
+    """
+
+    ratio: float = 1.0
+    theta0: float | None = None
+
+    def __post_init__(self):
+        super().__post_init__()
+        ratio = float(self.ratio)
+        if not (math.isfinite(ratio) and ratio != 0.0):
+            raise ValueError(f"ratio must be finite and nonzero, got {self.ratio!r}")
+        object.__setattr__(self, "ratio", ratio)
+
+    def kernel(self, pose_i, pose_j):
+        theta0 = pose_i[2] - self.ratio * pose_j[2] if self.theta0 is None else float(self.theta0)
+        return C_GEAR, _params(self.ratio, theta0)
+
+
+JOINT_TYPES = (RevoluteJoint, FixedJoint, PrismaticJoint, AngularVelocityDriver, DistanceConstraint, GearJoint)

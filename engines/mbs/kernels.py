@@ -31,6 +31,7 @@ from .constants import (
     C_ANGULAR_VELOCITY,
     C_DISTANCE,
     C_FIXED,
+    C_GEAR,
     C_PRISMATIC,
     C_REVOLUTE,
     F_DIRECTION_FORCE,
@@ -56,6 +57,11 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
         G[0, 2] = 1.0
         G[0, 5] = -1.0
         gt[0] = -p[0]
+        return
+    if ctype == C_GEAR:  # linear in the angles: no Hessian, no time derivative
+        g[0] = qe[2] - p[0] * qe[5] - p[1]
+        G[0, 2] = 1.0
+        G[0, 5] = -p[0]
         return
     asix = ci * p[0] - si * p[1]
     asiy = si * p[0] + ci * p[1]

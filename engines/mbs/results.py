@@ -19,6 +19,7 @@ import numpy as np
 from .constants import (
     C_ANGULAR_VELOCITY,
     C_DISTANCE,
+    C_GEAR,
     CODE_MESSAGES,
     CODE_SUCCESS,
     PATH_COMPILED,
@@ -92,7 +93,7 @@ def joint_reactions(assembly, q, lam, kernel=None) -> dict:
         par = assembly.c_par[e]
         fx, fy, mcg = gen[:, e, 0], gen[:, e, 1], gen[:, e, 2]
         th_i = qpad[:, idx[2]]
-        if assembly.c_type[e] == C_ANGULAR_VELOCITY:
+        if assembly.c_type[e] in (C_ANGULAR_VELOCITY, C_GEAR):  # moments on the angles only
             ax = ay = np.zeros_like(th_i)
         else:
             ax = np.cos(th_i) * par[0] - np.sin(th_i) * par[1]

@@ -13,6 +13,7 @@ from engines.mbs.constants import (
     C_ANGULAR_VELOCITY,
     C_DISTANCE,
     C_FIXED,
+    C_GEAR,
     C_PRISMATIC,
     C_REVOLUTE,
     CONSTRAINT_EQUATIONS,
@@ -42,6 +43,7 @@ CONSTRAINTS = {
     "prismatic": (C_PRISMATIC, [0.1, 0.05, -0.2, 0.15, 0.6, 0.8, 0.02, 0.4]),
     "driver": (C_ANGULAR_VELOCITY, [3.0, 0.2]),
     "distance": (C_DISTANCE, [0.1, 0.05, -0.2, 0.15, 0.7]),
+    "gear": (C_GEAR, [-2.5, 0.3]),
 }
 FORCES = {
     "moment constant": (F_MOMENT, LAW_CONSTANT, [2.0]),
