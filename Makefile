@@ -14,7 +14,9 @@ $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test,fast]'
 	touch $(STAMP)
 
+# The numba kernels are compiled (once; later a load from the cache) before the server starts: no job waits.
 run: $(STAMP)
+	$(BIN)/cranksim warm
 	$(BIN)/cranksim serve --host 127.0.0.1 --port 8000
 
 lint: $(STAMP)

@@ -148,6 +148,29 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_warm(args) -> int:
+    """Compile the numba kernels into numba's cache (or find them there), so no MBS run waits for them."""
+    from engines.cranktrain_mbs.warmup import compile_lock, kernels_cached, warm
+    from engines.mbs.integrator import numba_available
+
+    if not numba_available():
+        print("numba kernels: skipped (numba is not installed or CRANKSIM_NUMBA=0); the MBS runs on its numpy path")
+        return 0
+    if kernels_cached():
+        outcome = warm()
+        print(f"numba kernels: already compiled, loaded from the cache in {outcome['seconds']:.1f} s")
+        return 0
+    print("numba kernels: compiling (once per install, 10-30 s) ...", flush=True)
+    with compile_lock():
+        outcome = warm()
+    if outcome["status"] != "succeeded":
+        print(f"cranksim: the warm-up run {outcome['status']}", file=sys.stderr)
+        return EXIT_FAILED
+    done = "compiled" if outcome["compiled"] else "loaded from the cache"
+    print(f"numba kernels: {done} in {outcome['seconds']:.1f} s")
+    return 0
+
+
 def cmd_serve(args) -> int:
     import uvicorn
 
@@ -194,6 +217,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", dest="option", action="append", default=[], metavar="KEY=VALUE",
                    help="option of the compare model, e.g. steps_per_rev=400 (repeatable)")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("warm", help="compile the numba kernels of the MBS now (make run and the image do)",
+                       description="Compile the MBS kernels into numba's cache, so that no job waits for them.")
+    p.set_defaults(func=cmd_warm)
 
     p = sub.add_parser("serve", help="start the web app and REST API", description="Serve the app with uvicorn.")
     p.add_argument("--host", default="127.0.0.1")

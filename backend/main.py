@@ -1,6 +1,7 @@
 """The FastAPI app: ``create_app()`` wires settings, the job store and runner, the API and the frontend.
 
-The API lives under ``/api`` (OpenAPI at ``/docs`` and ``/openapi.json``); the design page is served at
+The API lives under ``/api`` (OpenAPI at ``/openapi.json``, browsable at ``/docs`` with Swagger UI and ``/redoc``,
+both from assets this server serves itself at ``DOCS_ASSETS``: they work offline); the design page is served at
 ``/``: the ``frontend`` package installed with cranksim (found with ``importlib.resources``, so any working
 directory will do), or the directory ``CRANKSIM_FRONTEND_DIR`` names.
 """
@@ -12,6 +13,7 @@ from pathlib import Path
 from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from starlette.routing import Match, Mount
 
 import frontend
@@ -24,6 +26,7 @@ from backend.jobs.store import JobStore
 from backend.middleware import BodyLimitMiddleware, JsonGuardMiddleware
 
 log = logging.getLogger("cranksim")
+DOCS_ASSETS = "/docs-assets"  # Where Swagger UI's and ReDoc's scripts are served (package fastapi-offline).
 
 
 
@@ -74,8 +77,8 @@ def create_app(workers: int | None = None, settings: Settings | None = None) -> 
             store.close()
             app.state.store = app.state.runner = None
 
-    app = FastAPI(title="cranksim", version=__version__, lifespan=lifespan,
-                  description="Conceptual design of engine cranktrains: run models as jobs, read their results.")
+    app = FastAPIOffline(title="cranksim", version=__version__, lifespan=lifespan, static_url=DOCS_ASSETS,
+                         description="Conceptual design of engine cranktrains: run models as jobs, read their results.")
     app.state.settings = settings
     install_error_handlers(app)
     app.include_router(api_router, prefix="/api")

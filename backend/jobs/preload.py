@@ -1,8 +1,39 @@
-"""Imported first by the forkserver, and only there (``runner.PRELOAD``): the forkserver dies with the server.
+"""Imported first by the forkserver, and only there (``runner.PRELOAD``): the forkserver dies with the server,
+then holds everything a job needs before it forks the first worker.
 
-Before the heavy imports of ``backend.jobs.worker``, so that a server killed during them leaves nothing.
+1. Its guard, before any heavy import, so that a server killed during them leaves nothing.
+2. The engines and every model (:mod:`backend.jobs.worker`), and a first run of the cheap models, so a worker
+   forked from here starts a job without importing or loading anything.
+3. The numba kernels of the MBS when numba's cache holds them (about 0.3 s, once per server): every worker
+   then runs the compiled path at once. When the cache is cold they compile in the background instead of
+   here, where they would hold up every job for 20-30 s (:mod:`backend.jobs.kernels`).
+
+Nothing here may raise: the forkserver survives only an ImportError of its preload modules.
 """
+
+import sys
+import traceback
 
 from backend.jobs.lifeline import guard_forkserver
 
 guard_forkserver()
+
+
+def _warm() -> None:
+    from backend.jobs.kernels import start_compiling
+    from backend.jobs.worker import warm_models
+    from engines.cranktrain_mbs.warmup import kernels_cached, warm
+    from engines.mbs.integrator import numba_available
+
+    warm_models()
+    if kernels_cached():
+        warm()
+    elif numba_available():
+        start_compiling()
+
+
+try:
+    _warm()
+except Exception:  # noqa: BLE001 - a failed warm-up costs speed, never the forkserver
+    print("cranksim forkserver: warm-up failed (jobs load what they need):", file=sys.stderr)
+    traceback.print_exc(file=sys.stderr)

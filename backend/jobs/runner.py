@@ -12,6 +12,9 @@
 - Stopping the server terminates running processes and puts their jobs back in the queue. However the
   server ends, its forkserver and workers end with it (:mod:`backend.jobs.lifeline`); at start-up the
   workers of a crashed server that are somehow still alive are killed before their jobs are queued again.
+- The forkserver imports the code this server runs, never a ``backend`` or ``engines`` in the working directory
+  (:func:`forkserver_environment`), and holds the numba kernels when numba's cache has them
+  (:mod:`backend.jobs.preload`).
 - Each worker runs under ``CRANKSIM_MAX_JOB_MEMORY_MB``; after each stored result the data directory is
   held under ``CRANKSIM_MAX_DATA_MB`` (the oldest finished results are dropped first).
 """
@@ -20,11 +23,14 @@ import json
 import logging
 import multiprocessing as mp
 import os
+import site
 import threading
 import time
 from dataclasses import dataclass, field
 from multiprocessing import connection, forkserver
+from pathlib import Path
 
+import backend
 from backend.jobs import lifeline
 from backend.jobs.store import JobRecord, JobStore
 
@@ -64,6 +70,21 @@ class Running:
     terminated_at: float | None = None
     last_write: float = 0.0
     pending_progress: tuple[float, str] | None = None
+
+
+def forkserver_environment() -> None:
+    """Make the forkserver (started next, inheriting this environment) import what this server imports.
+
+    Python starts it as ``python -c``, which puts the working directory first on ``sys.path`` (3.11 ignores the
+    path it is handed), so a checkout in the working directory would shadow the installed package (and miss
+    the numba cache compiled for it). ``PYTHONSAFEPATH=1`` keeps the working directory out; the directory this
+    server's own ``backend`` comes from goes on ``PYTHONPATH`` unless it is a site directory already."""
+    os.environ["PYTHONSAFEPATH"] = "1"
+    root = str(Path(backend.__file__).resolve().parents[1])
+    sites = {str(Path(d).resolve()) for d in [*site.getsitepackages(), site.getusersitepackages()]}
+    paths = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    if root not in sites and root not in paths:
+        os.environ["PYTHONPATH"] = os.pathsep.join([root, *paths])
 
 
 class JobRunner:
@@ -141,6 +162,7 @@ class JobRunner:
     def _loop(self) -> None:
         # the forkserver (and its imports) starts now, not with the first job, and from this thread: it dies
         # with the thread that started it (parent-death signal), so that thread must live as long as the runner
+        forkserver_environment()
         try:
             forkserver.ensure_running()
         except Exception:

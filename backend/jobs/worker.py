@@ -1,8 +1,12 @@
 """What runs inside a worker process: one job, then the process exits.
 
-The forkserver imports this module once (with numpy, the engines and every available model), so
-a worker process costs a fork, not an interpreter start; and the dispatcher forks it before a job
-needs it, so a job starts with one message. Messages to the dispatcher over a pipe:
+The forkserver imports this module once (with numpy, the engines and every available model) and warms
+it (:mod:`backend.jobs.preload`: a first run of the cheap models, the numba kernels), so a worker
+process costs a fork, not an interpreter start or a kernel load; and the dispatcher forks it before a job
+needs it, so a job starts with one message. An MBS job in a worker without the kernels (numba's cache was
+empty when the server started) waits for their compilation and says so in its progress message
+(:mod:`backend.jobs.kernels`). A sweep fans its points out over a pool of processes
+forked from the worker (:func:`allow_children`); they die with it. Messages to the dispatcher over a pipe:
 ``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
 compressed_result_or_None, timings)``. The progress callback returns False (cooperative
 cancellation) once the dispatcher raises the shared cancel flag. A worker ends with the server however
@@ -12,6 +16,7 @@ an allocation past it fails the job with a message, not the host.
 
 import json
 import math
+import multiprocessing
 import os
 import resource
 import sys
@@ -19,14 +24,25 @@ import time
 import traceback
 import zlib
 
+from backend.jobs.kernels import load_if_cached, needs_kernels, prepare_kernels
 from backend.jobs.lifeline import die_with_parent, guard_worker
 from engines.description.cranktrain import from_dict
 from engines.description.errors import SpecError
 from engines.models import available_models, run_model
+from engines.presets import preset
+from engines.studies import executors
+
+try:  # the extra 'fast': JSON of a result in ~10 ms instead of ~100 ms (the float formatting)
+    import orjson
+except ImportError:  # pragma: no cover - exercised by the test of the fallback
+    orjson = None
 
 PROGRESS_INTERVAL_S = 0.1  # Shortest time between two progress messages.
 MESSAGE_CHARS = 500  # Longest progress or failure message kept.
-ZLIB_LEVEL = 6  # Compression level of stored results.
+ZLIB_LEVEL = 1  # Compression level of stored results (6 costs 5x the time for 10 % less).
+WARM_MODELS = ("kinetostatic",)  # Models run once in the forkserver, which pays their first-call costs.
+WARM_PRESET = "thesis-4cyl-gas"  # The description of those runs.
+SWEEP_START_METHOD = "fork"  # A sweep's pool: forks of this worker, which holds the engines and the kernels.
 
 available_models()  # Import every model module now, in the forkserver, not in each job.
 
@@ -43,12 +59,30 @@ def _finite(value):
 
 
 def encode_result(result: dict) -> bytes:
-    """Compressed JSON of a result dict; never NaN in the text."""
+    """Compressed JSON of a result dict; never NaN in the text (orjson writes null for it, as ``_finite`` does)."""
+    if orjson is not None:
+        try:
+            return zlib.compress(orjson.dumps(result, option=orjson.OPT_SERIALIZE_NUMPY), ZLIB_LEVEL)
+        except TypeError:  # e.g. an integer beyond 64 bits: the standard library's encoder takes it
+            pass
     try:
         text = json.dumps(result, allow_nan=False, separators=(",", ":"))
     except ValueError:
         text = json.dumps(_finite(result), allow_nan=False, separators=(",", ":"))
     return zlib.compress(text.encode(), ZLIB_LEVEL)
+
+
+def warm_models() -> None:
+    """Run the cheap models once (in the forkserver), so that no job pays their first-call costs."""
+    spec = preset(WARM_PRESET)
+    for name in WARM_MODELS:
+        encode_result(run_model(name, spec).to_dict())
+
+
+def allow_children() -> None:
+    """Let this (daemonic) worker start a sweep's pool: forks of itself that die with it (parent-death signal)."""
+    multiprocessing.current_process().daemon = False  # only this process's flag: the dispatcher still reaps it
+    executors.configure_pool(start_method=SWEEP_START_METHOD)
 
 
 def limit_memory(max_mb: float) -> bool:
@@ -79,6 +113,7 @@ def run_job(conn, cancel_flag) -> None:
     End of file or None on ``conn`` means no job: the process just exits.
     """
     die_with_parent()  # the forkserver's death (it dies with the server) ends this process too
+    load_if_cached()  # the forkserver started before the kernels were compiled: load them before a job needs them
     try:
         task = conn.recv()
     except (EOFError, OSError):
@@ -89,6 +124,7 @@ def run_job(conn, cancel_flag) -> None:
     watchdog = guard_worker(conn)
     max_mb = task.get("max_memory_mb") or 0
     limit_memory(max_mb)
+    allow_children()
     conn.send(("started", os.getpid()))
     if task.get("test_models"):
         from backend.jobs.testing import register
@@ -110,7 +146,12 @@ def run_job(conn, cancel_flag) -> None:
         return True
 
     blob = None
+    timings = {}
     try:
+        if needs_kernels(task):
+            t_kernels = time.perf_counter()
+            prepare_kernels(conn.send)
+            timings["kernels_s"] = time.perf_counter() - t_kernels  # loading or compiling them, not the run
         spec = from_dict(task["spec"])
         result = run_model(task["model"], spec, task["options"], progress).to_dict()
         status, message = result["status"], result["message"]
@@ -127,6 +168,6 @@ def run_job(conn, cancel_flag) -> None:
     t2 = time.perf_counter()
     if cancel_flag.value and status == "cancelled":
         message = message or "cancelled by request"
-    conn.send(("done", status, str(message)[:MESSAGE_CHARS], blob, {"run_s": t1 - t0, "encode_s": t2 - t1}))
+    conn.send(("done", status, str(message)[:MESSAGE_CHARS], blob, {**timings, "run_s": t1 - t0, "encode_s": t2 - t1}))
     watchdog.set()
     conn.close()

@@ -7,6 +7,7 @@ module          job
 ``assembly``    the multibody system of a description; time histories read off a simulation
 ``steady``      ``run_mbs``: started in steady state, the reported cycles resampled on the angle grid
 ``runup``       ``run_mbs_runup``: transient response over a speed ramp
+``warmup``      the numba kernels compiled or loaded ahead of a first run (``cranksim warm``, the forkserver)
 ==============  ================================================================================
 """
 

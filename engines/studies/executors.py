@@ -3,18 +3,45 @@
 Each offers ``submit(fn, arg)``, ``wait(futures, timeout) -> (done, pending)``, ``result(future)``
 (raising :class:`WorkerDied` when the process running the point died), ``cancel``, ``restart`` (after a
 worker died) and ``close``, so :func:`engines.studies.sweep.run_sweep` has one code path for all of them.
+
+The processes of a local pool die with the process that started them, however it ends (a parent-death
+signal, :func:`die_with_parent`, armed in each one before its first point). They start by ``spawn`` (a fresh
+interpreter: safe anywhere); a job server's worker, a fork of a process that holds the engines and compiled
+kernels, asks for ``fork`` instead (:func:`configure_pool`), so its pool starts in milliseconds.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import ctypes
 import multiprocessing
 import os
+import signal
 
 from engines.description.errors import SpecError
 
 DASK_ENV = "CRANKSIM_DASK_SCHEDULER"  # Address of a Dask scheduler; set -> the sweep runs on that cluster.
 WORKERS_ENV = "CRANKSIM_SWEEP_WORKERS"  # Default number of local worker processes.
+PR_SET_PDEATHSIG = 1  # Linux prctl option: the signal a process gets when the thread that started it ends.
+ORPHAN_EXIT = 75  # Exit code of a pool process whose parent was gone before it could arm the signal.
+
+_pool_settings = {"start_method": "spawn"}  # How local pools start their processes (configure_pool).
+
+
+def configure_pool(start_method: str = "spawn") -> None:
+    """Start the processes of later local pools with ``start_method`` ("spawn", "fork" or "forkserver")."""
+    multiprocessing.get_context(start_method)  # ValueError naming an unknown method
+    _pool_settings["start_method"] = start_method
+
+
+def die_with_parent(parent_pid: int) -> None:
+    """Initializer of a pool process: SIGKILL when its parent ends (Linux); exit now if it already has."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass  # no prctl: the pool ends with its parent's normal exit only
+    if os.getppid() != parent_pid:
+        os._exit(ORPHAN_EXIT)
 
 
 class WorkerDied(RuntimeError):
@@ -52,14 +79,19 @@ class SerialExecutor:
 
 
 class PoolExecutor:
-    """A local ``ProcessPoolExecutor`` (spawn context) that can be recreated after a worker died."""
+    """A local ``ProcessPoolExecutor`` (spawn, or as :func:`configure_pool` says) that can be recreated after a
+    worker died; its processes die with this one."""
 
     name = "process"
 
     def __init__(self, workers: int):
         self.workers = workers
-        self._context = multiprocessing.get_context("spawn")
-        self._pool = cf.ProcessPoolExecutor(max_workers=workers, mp_context=self._context)
+        self._context = multiprocessing.get_context(_pool_settings["start_method"])
+        self._pool = self._new_pool()
+
+    def _new_pool(self) -> cf.ProcessPoolExecutor:
+        return cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context,
+                                      initializer=die_with_parent, initargs=(os.getpid(),))
 
     def submit(self, fn, arg):
         return self._pool.submit(fn, arg)
@@ -79,9 +111,12 @@ class PoolExecutor:
 
     def restart(self):
         self._pool.shutdown(wait=False, cancel_futures=True)
-        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context)
+        self._pool = self._new_pool()
 
     def close(self, cancel: bool = False):
+        if cancel:  # the points still running are cancelled too: their processes end now
+            for process in list((getattr(self._pool, "_processes", None) or {}).values()):
+                process.terminate()
         self._pool.shutdown(wait=not cancel, cancel_futures=cancel)
 
 

@@ -17,7 +17,8 @@ Execution (the contract):
 1. Points whose description is invalid fail at once (``SpecError`` message); the others are submitted to
    the executor, at most ``2 x workers`` at a time.
 2. Executor (:mod:`engines.studies.executors`): ``DaskExecutor`` when ``CRANKSIM_DASK_SCHEDULER`` names a scheduler (``tcp://host:port``),
-   else a local ``PoolExecutor`` (``ProcessPoolExecutor``, spawn context, ``workers`` processes, default
+   else a local ``PoolExecutor`` (``ProcessPoolExecutor``, spawn context, or fork inside a job server's
+   worker; its processes die with the sweep's process; ``workers`` processes, default
    ``CRANKSIM_SWEEP_WORKERS`` or the core count); ``executor="serial"`` runs in this process. All three
    offer the same ``submit`` / ``wait`` / ``restart`` / ``close``, so there is one code path.
 3. A point whose model fails or raises is a row with ``status="failed"`` and the message; the sweep goes on.

@@ -1,0 +1,84 @@
+"""The sweep's executors across real process boundaries: a pool that dies with its parent, a pool forked from a
+warm process, and a Dask cluster of worker processes (LocalCluster, processes=True)."""
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from backend.jobs.lifeline import alive
+from engines.presets import preset
+from engines.studies import executors
+from engines.studies.sweep import SweepOptions, run_sweep
+
+ROOT = Path(__file__).resolve().parents[3]
+SPEEDS = [1500.0, 2000.0, 3000.0, 4000.0]  # rpm, four analytic points
+DIE_WAIT_S = 5.0  # Longest wait for a pool process to end after its parent was killed.
+
+
+def analytic_options(**extra) -> SweepOptions:
+    return SweepOptions(model="analytic", metrics=["cyclic_irregularity"], parameters={"speed_rpm": SPEEDS}, **extra)
+
+
+def irregularity(result) -> list[float]:
+    return [r["cyclic_irregularity"] for r in result.scalars["rows"]]
+
+
+@pytest.fixture(scope="module")
+def serial():
+    result = run_sweep(preset("thesis-2cyl-gas"), analytic_options(executor="serial"))
+    assert result.ok and result.scalars["succeeded"] == len(SPEEDS)
+    return irregularity(result)
+
+
+POOL_SCRIPT = """
+import sys, time
+from engines.studies.executors import PoolExecutor
+pool = PoolExecutor(2)
+futures = [pool.submit(time.sleep, 60) for _ in range(2)]
+time.sleep(0.5)
+while len(pool._pool._processes) < 2:
+    time.sleep(0.05)
+print(" ".join(str(p) for p in pool._pool._processes), flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.parametrize("method", ["spawn", "fork"])
+def test_pool_processes_die_with_their_parent(method):
+    """SIGKILL of the process that owns the pool (a job worker, the CLI): its pool processes end too."""
+    script = f"from engines.studies.executors import configure_pool; configure_pool({method!r})\n" + POOL_SCRIPT
+    parent = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    try:
+        children = [int(p) for p in parent.stdout.readline().split()]
+        assert len(children) == 2 and all(alive(p) for p in children)
+    finally:
+        parent.kill()
+        parent.wait(10)
+    deadline = time.monotonic() + DIE_WAIT_S
+    while any(alive(p) for p in children) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(alive(p) for p in children), "pool processes outlived their parent"
+
+
+def test_forked_pool_gives_the_serial_numbers(serial, monkeypatch):
+    monkeypatch.setitem(executors._pool_settings, "start_method", "fork")
+    result = run_sweep(preset("thesis-2cyl-gas"), analytic_options(executor="process", workers=2))
+    assert result.ok and result.scalars["executor"] == "process" and result.scalars["workers"] == 2
+    assert irregularity(result) == serial
+
+
+def test_sweep_on_a_dask_cluster_of_processes(serial, monkeypatch):
+    """Two Dask worker processes behind a scheduler on a TCP port: points and results cross process boundaries."""
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  protocol="tcp", host="127.0.0.1") as cluster:
+        monkeypatch.setenv(executors.DASK_ENV, cluster.scheduler_address)
+        with distributed.Client(cluster) as client:
+            pids = set(client.run(lambda: __import__("os").getpid()).values())
+        result = run_sweep(preset("thesis-2cyl-gas"), analytic_options())
+    assert len(pids) == 2 and not pids & {__import__("os").getpid()}
+    assert result.ok and result.scalars["executor"] == "dask" and result.scalars["workers"] == 2
+    assert irregularity(result) == serial
