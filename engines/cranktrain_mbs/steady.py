@@ -100,7 +100,7 @@ def dissipated_moment_nm(model, sim, cycle_rad: float) -> float:
     """Energy the crankshaft dampers dissipated in the last full working cycle of ``sim``, over the cycle angle
     [Nm]: ``(sum_s b_s (w_s+1 - w_s)^2 + sum_k d_k w_k^2)`` integrated over the cycle's time / cycle angle."""
     spec = model.spec
-    n = spec.n_cylinders
+    n = spec.n_cranks
     omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
     relative = np.asarray(model.section_damping, dtype=float).reshape(-1, 1) * np.diff(omega, axis=0) ** 2
     absolute = np.asarray(spec.crankshaft.absolute_damping_nms_per_rad, dtype=float)[:, None] * omega**2

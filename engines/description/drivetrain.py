@@ -196,8 +196,9 @@ def check_load_driveline(load) -> None:
 
 
 def check_drivetrain(spec) -> None:
-    """Cross-field rules of a Cranktrain's drivetrain: list lengths, unique names, damper hubs."""
-    n = spec.n_cylinders
+    """Cross-field rules of a Cranktrain's drivetrain: list lengths, unique names, damper hubs (one crank per
+    throw: ``spec.n_cranks``)."""
+    n = spec.n_cranks
     shaft = spec.crankshaft
     if shaft.crank_inertias_kgm2 and len(shaft.crank_inertias_kgm2) != n:
         raise SpecError("crankshaft.crank_inertias_kgm2",
@@ -221,23 +222,33 @@ def check_drivetrain(spec) -> None:
 
 
 def crank_inertias_kgm2(spec) -> tuple[float, ...]:
-    """Each crank's own inertia [kg m^2]: ``crankshaft.crank_inertias_kgm2`` or ``masses.crank_inertia_kgm2``."""
+    """Each crank's (throw's) own inertia [kg m^2]: ``crankshaft.crank_inertias_kgm2`` or
+    ``masses.crank_inertia_kgm2``."""
     given = spec.crankshaft.crank_inertias_kgm2
-    return tuple(given) if given else (spec.masses.crank_inertia_kgm2,) * spec.n_cylinders
+    return tuple(given) if given else (spec.masses.crank_inertia_kgm2,) * spec.n_cranks
 
 
 def total_inertia_kgm2(spec) -> float:
     """Sum of every rotating inertia of the drivetrain [kg m^2]: cranks, flywheel (both masses), driveline,
-    free-end disks and damper rings (the rotating and oscillating masses of the cylinders not included)."""
+    free-end disks, damper rings and balance shafts geared to the crankshaft (``speed_ratio^2 inertia``); the
+    rotating and oscillating masses of the cylinders and the counterweights not included."""
     fw = spec.flywheel
     given = spec.crankshaft.crank_inertias_kgm2
-    cranks = sum(given) if given else spec.n_cylinders * spec.masses.crank_inertia_kgm2
+    cranks = sum(given) if given else spec.n_cranks * spec.masses.crank_inertia_kgm2
     total = cranks + fw.inertia_kgm2
     if fw.dual_mass is not None:
         total += fw.dual_mass.secondary_inertia_kgm2
     if spec.load.inertia_kgm2 is not None:
         total += spec.load.inertia_kgm2
-    return total + sum(d.inertia_kgm2 for d in spec.free_end) + sum(d.ring_inertia_kgm2 for d in spec.dampers)
+    total = total + sum(d.inertia_kgm2 for d in spec.free_end) + sum(d.ring_inertia_kgm2 for d in spec.dampers)
+    return total + geared_inertia_kgm2(spec) if spec.balancing.balance_shafts else total
+
+
+def geared_inertia_kgm2(spec) -> float:
+    """Inertia of the balance shafts reduced to the crankshaft [kg m^2]: ``sum speed_ratio^2 inertia_kgm2``.
+
+    Rule: every balance shaft is geared rigidly to crank 1 (the flywheel end), as in the multibody model."""
+    return float(sum(s.speed_ratio**2 * s.inertia_kgm2 for s in spec.balancing.balance_shafts))
 
 
 def flywheel_name(spec) -> str:

@@ -174,3 +174,12 @@ def check_balancing(balancing: Balancing, n_cranks: int) -> None:
         if cw.throw >= n_cranks:
             raise SpecError(f"balancing.counterweights[{i}].throw",
                             f"must name one of the {n_cranks} throws (0 to {n_cranks - 1}), got {cw.throw}")
+
+
+def counterweight_inertias_kgm2(balancing: Balancing, n_cranks: int, crank_radius_m: float) -> tuple[float, ...]:
+    """Inertia each throw's counterweights add about the shaft axis [kg m^2]: ``sum m e r`` (each ``m e`` a point
+    mass ``m e / r`` at the pin radius r, the multibody model's rule)."""
+    out = [0.0] * n_cranks
+    for cw in balancing.counterweights:
+        out[cw.throw] += cw.mass_radius_kgm * crank_radius_m
+    return tuple(out)

@@ -16,7 +16,8 @@ sampled on a fine uniform grid starting at ``phi0`` and treated spectrally:
 
 Model (SI units, angles in rad inside):
 
-    J       = n J_crank + J_flywheel + n m_rot r^2          (rotating masses turn with the shaft)
+    J       = sum J_throw + J_flywheel + sum_k m_rot,k r^2   (rotating masses turn with the shaft; with shared
+              pins each throw's crank unbalance once, see shaft_inertia_kgm2)
     J_eff   = J + m_osc sum_k u'(phi - tdc_k)^2              (two-mass rod; the rod's own inertia is ignored)
     1/2 J_eff(phi) w^2 = 1/2 J_eff(phi0) w0^2 + W_G(phi) - integral M_L dphi
     alpha   = w dw/dphi = (M_G - M_L - 1/2 J_eff' w^2) / J_eff
@@ -29,8 +30,9 @@ import numpy as np
 
 from engines.description.cranktrain import Cranktrain
 from engines.description.drivetrain import total_inertia_kgm2
+from engines.description.layout import counterweight_inertias_kgm2
 from engines.gas.pressure import gas_force_n
-from engines.kinetostatic.forces import crank_angles_rad
+from engines.kinetostatic.forces import crank_angles_rad, cylinder_rotating_mass_kg
 from engines.kinetostatic.kinematics import slider_crank
 
 FINE_STEP_DEG = 0.05  # Largest step of the base fine grid [deg shaft angle].
@@ -137,10 +139,17 @@ class ShaftGrid:
 def shaft_inertia_kgm2(spec: Cranktrain) -> float:
     """Constant inertia of the rigid shaft: every rotating inertia of the drivetrain (cranks, flywheel and a
     dual-mass flywheel's secondary, driveline, free-end disks, damper rings:
-    :func:`engines.description.drivetrain.total_inertia_kgm2`) + the rotating masses at the pin radius."""
+    :func:`engines.description.drivetrain.total_inertia_kgm2`, balance shafts geared in) + the rotating masses at
+    the pin radius (each throw's unbalanced crank mass once, every rod's big-end share) + the counterweights
+    (``m e r``)."""
     n = spec.n_cylinders
     r = spec.geometry.crank_radius_m
-    return total_inertia_kgm2(spec) + n * spec.rotating_mass_kg * r * r
+    m_rot = cylinder_rotating_mass_kg(spec)
+    rotating = n * m_rot if np.isscalar(m_rot) else float(np.sum(m_rot))
+    total = total_inertia_kgm2(spec) + rotating * r * r
+    if spec.balancing.counterweights:
+        total += sum(counterweight_inertias_kgm2(spec.balancing, spec.n_cranks, r))
+    return total
 
 
 def shaft_grid(spec: Cranktrain, start_deg: float, points: int) -> ShaftGrid:

@@ -86,7 +86,7 @@ def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progres
         "analytic": run_analytic(spec, AnalyticOptions(step_deg=step_deg)),
     }
     warnings = []
-    if spec.n_cylinders > 1:
+    if spec.n_cranks > 1:
         results["frequency"] = run_frequency(spec, FrequencyOptions(
             harmonics=options.harmonics, frahme=options.frahme, static_moments=options.static_moments,
             step_deg=step_deg))

@@ -5,10 +5,17 @@ Main line, load side first (every element present only when the description has 
 
     load (driveline) - flywheel secondary (DMF) - flywheel (primary) - crank 1 ... crank n - free_end[0] ...
 
-then one branch inertia per damper ring, joined to the element it is ``attached_to``: a viscous damper by
+one crank per throw (``Cranktrain.cranks``: without ``throws`` one per cylinder), then one branch inertia per
+damper ring, joined to the element it is ``attached_to``: a viscous damper by
 its damping only (its section has no stiffness), a tuned one by stiffness and damping. A flywheel without
 its own shaft stiffness is lumped onto crank 1 (a damper attached to it sits on crank 1). The load moment
 acts on the driveline inertia, else on the secondary mass, else on crank 1 (as before this module).
+
+Shared crank pins (V, W, boxer): a throw's inertia is its own (``crank_inertias_kgm2``) plus the slider-crank
+inertia of every cylinder on it (the crank's unbalanced mass once, each rod's big-end share and each oscillating
+mass: :func:`throw_slider_inertias_kgm2`) plus its counterweights (``m e r``); the cylinders' crank moments are
+summed onto their throw (:func:`throw_moments`). Balance shafts are geared rigidly to crank 1 (the flywheel
+end, as in the multibody model) and add ``speed_ratio^2 inertia_kgm2`` to it.
 
 Loss factors (``crankshaft.loss_factor``, ``free_end[].loss_factor``) are hysteretic damping, exact at every
 harmonic: the section's stiffness becomes ``k (1 + i eta)``, i.e. ``c = eta k / (n Omega)``.
@@ -26,7 +33,8 @@ import numpy as np
 from engines.core import dual_mass, loads
 from engines.description.constants import INERTIA_MODELS
 from engines.description.cranktrain import Cranktrain
-from engines.description.drivetrain import crank_inertias_kgm2, flywheel_name
+from engines.description.drivetrain import crank_inertias_kgm2, flywheel_name, geared_inertia_kgm2
+from engines.description.layout import counterweight_inertias_kgm2
 from engines.kinetostatic.kinematics import slider_crank
 from engines.torsion.chain import MEAN_INERTIA_POINTS, TorsionModel
 
@@ -47,6 +55,33 @@ def slider_crank_inertia_kgm2(spec: Cranktrain, inertia_model: str = "frahme") -
     theta = np.arange(MEAN_INERTIA_POINTS) * (2.0 * np.pi / MEAN_INERTIA_POINTS)
     du = slider_crank(theta, r, g.rod_length_m, g.pin_offset_m).du
     return r * r * spec.rotating_mass_kg + spec.oscillating_mass_kg * float(np.mean(du * du))
+
+
+def throw_slider_inertias_kgm2(spec: Cranktrain, inertia_model: str = "frahme") -> np.ndarray:
+    """The slider-crank inertia on every throw [kg m^2], (n_cranks,): :func:`slider_crank_inertia_kgm2` (one
+    cylinder with the crank's unbalanced mass) plus, per further cylinder on the throw, its rod's big-end share
+    and its oscillating mass (``r^2 (m_rod,rot + m_osc / 2)`` for frahme)."""
+    base = slider_crank_inertia_kgm2(spec, inertia_model)
+    count = np.array([len(c.cylinders) for c in spec.cranks], dtype=float)
+    if inertia_model == "crank_only" or not np.any(count > 1.0):
+        return np.full(count.size, base)
+    r = spec.geometry.crank_radius_m
+    crank_part = r * r * spec.masses.crank_rotating_kg
+    return base + (count - 1.0) * (base - crank_part)
+
+
+def is_one_throw_per_cylinder(spec: Cranktrain) -> bool:
+    """True when cylinder k runs on throw k alone (every description without ``throws``)."""
+    return all(c.cylinders == (j,) for j, c in enumerate(spec.cranks))
+
+
+def throw_moments(spec: Cranktrain, per_cylinder: np.ndarray, axis: int = -2) -> np.ndarray:
+    """Per-cylinder moments (cylinders along ``axis``) summed onto their throws (the same array when every
+    cylinder has its own throw k = cylinder k)."""
+    if is_one_throw_per_cylinder(spec):
+        return per_cylinder
+    x = np.moveaxis(np.asarray(per_cylinder), axis, 0)
+    return np.moveaxis(np.stack([x[list(c.cylinders)].sum(axis=0) for c in spec.cranks]), 0, axis)
 
 
 def dual_mass_operating_point(spec: Cranktrain) -> dict | None:
@@ -77,7 +112,7 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
     A load of kind ``damping`` (``M_L = b w``) is linearised about the nominal speed: its mean ``b w`` is a
     constant load, its fluctuating part an absolute damper ``b`` on the load inertia.
     """
-    n_cyl = spec.n_cylinders
+    n_crank = spec.n_cranks
     shaft = spec.crankshaft
     fw, load = spec.flywheel, spec.load
     names, inertia, absolute = [], [], []
@@ -110,11 +145,15 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
     if fw.stiffness_nm_per_rad is not None:
         flywheel_dof = element(flywheel_name(spec), fw.inertia_kgm2, section=link)
         link = (fw.stiffness_nm_per_rad, 0.0, fw.loss_factor)
-    crank_j = np.array(crank_inertias_kgm2(spec)) + slider_crank_inertia_kgm2(spec, inertia_model)
+    crank_j = np.array(crank_inertias_kgm2(spec)) + throw_slider_inertias_kgm2(spec, inertia_model)
+    if spec.balancing.counterweights:
+        crank_j += counterweight_inertias_kgm2(spec.balancing, n_crank, spec.geometry.crank_radius_m)
     if flywheel_dof is None:
         crank_j[0] += fw.inertia_kgm2
+    if spec.balancing.balance_shafts:
+        crank_j[0] += geared_inertia_kgm2(spec)
     crank_dof = []
-    for k in range(n_cyl):
+    for k in range(n_crank):
         if k:
             link = (shaft.stiffness_nm_per_rad[k - 1], shaft.relative_damping_nms_per_rad[k - 1],
                     shaft.loss_factor[k - 1])
@@ -133,7 +172,7 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
     load_dof = 0 if (load.inertia_kgm2 is not None or fw.dual_mass is not None) else crank_dof[0]
     absolute[load_dof] += loads.damping_nms_per_rad(load)
     table = np.array(sections, dtype=float).reshape(-1, 3)
-    crank_sections = np.arange(crank_dof[0], crank_dof[0] + n_cyl - 1)
+    crank_sections = np.arange(crank_dof[0], crank_dof[0] + n_crank - 1)
     return TorsionModel(
         inertia_kgm2=np.array(inertia), stiffness_nm_per_rad=table[:, 0].copy(),
         relative_damping_nms_per_rad=table[:, 1].copy(), absolute_damping_nms_per_rad=np.array(absolute),

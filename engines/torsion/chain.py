@@ -68,8 +68,8 @@ class TorsionModel:
     stiffness_nm_per_rad : (n - 1,) section stiffnesses (main-line sections first)
     relative_damping_nms_per_rad : (n - 1,) section (relative) dampers
     absolute_damping_nms_per_rad : (n,) dampers to the block (the linearised damping load included)
-    crank_dof : (n_cyl,) index of every crank's inertia in the chain
-    crank_sections : (n_cyl - 1,) index of every crankshaft section (crank k to k + 1) among the sections
+    crank_dof : (n_cranks,) index of every crank's (throw's) inertia in the chain
+    crank_sections : (n_cranks - 1,) index of every crankshaft section (crank k to k + 1) among the sections
     flywheel_dof : index of a separate flywheel inertia, or None when it is lumped onto crank 1
     load_dof : the inertia that carries the load (crank 1 unless a dual-mass flywheel or a driveline)
     names : (n,) label of every degree of freedom
@@ -464,7 +464,8 @@ def forced_response(model: TorsionModel, cycle_omega_rad_s, crank_spectrum: np.n
     model : the chain
     cycle_omega_rad_s : (S,) base circular frequency of the working cycle (crank speed times 360 / cycle_deg);
         harmonic n has the frequency ``n * cycle_omega``
-    crank_spectrum : (S, n_cyl, H + 1) coefficients of the crank moments (:func:`cycle_spectrum`)
+    crank_spectrum : (S, n_cranks, H + 1) coefficients of the moments on every throw (:func:`cycle_spectrum`; the
+        cylinders of a shared pin summed: :func:`engines.torsion.assembly.throw_moments`)
     load_nm : (S,) constant load moment on the load inertia, against the rotation
     static_moments : include order 0 (the static section moments) or drop it (V-Engine, thesis 5.4.2)
     """

@@ -19,9 +19,9 @@ SWEEP_CURVES = 3  # Curves over speed per section besides the per-order ones (am
 def estimate_frequency_cost(spec: Cranktrain, options) -> Cost:
     """``frequency``: no time steps; the reported curves over the angle grid."""
     points = round(spec.cycle_deg / options.step_deg)
-    values = points * FREQUENCY_SERIES_PER_CRANK * spec.n_cylinders
+    values = points * FREQUENCY_SERIES_PER_CRANK * spec.n_cranks
     return Cost(bytes=FREQUENCY_BYTES_PER_VALUE * values, values=values,
-                note=f"{points} angles x {spec.n_cylinders} cranks", bytes_options=("options.step_deg",))
+                note=f"{points} angles x {spec.n_cranks} cranks", bytes_options=("options.step_deg",))
 
 
 def estimate_sweep_cost(spec: Cranktrain, options) -> Cost:
@@ -34,7 +34,7 @@ def estimate_sweep_cost(spec: Cranktrain, options) -> Cost:
     h1 = options.harmonics + 1
     chain = equivalent_model(spec, resolve_inertia_model(options.frahme, options.inertia_model))
     dof, sections = chain.n_dof, len(chain.section_ends)
-    cranks = spec.n_cylinders
+    cranks = spec.n_cranks
     samples = synthesis_samples(options.harmonics)
     per_crank, per_dof, per_section = SPEED_HARMONIC_ARRAYS
     per_speed = (COMPLEX_BYTES * h1 * (per_crank * cranks + per_dof * dof + per_section * sections)

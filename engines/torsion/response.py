@@ -25,7 +25,8 @@ Result names (the contract):
 - series ``shaft_deg``, ``section_moment_nm`` and ``twist_rad`` (one array per section, in that order),
   ``omega_rad_s`` (speed of crank 1), ``crank_speed_rad_s`` (one array per crank); with a separate
   flywheel also ``flywheel_section_moment_nm`` and ``flywheel_speed_rad_s``.
-- cylinders: ``crank_moment_nm`` (the excitation) and ``deflection_rad`` of every crank.
+- cylinders: ``crank_moment_nm`` (the cylinder's share of the excitation) and ``deflection_rad`` of its crank
+  (throw); ``crank_speed_rad_s`` and the chain hold one crank per throw, the cylinders of a pin summed on it.
 """
 
 from dataclasses import dataclass
@@ -39,7 +40,7 @@ from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg
-from engines.torsion.assembly import dual_mass_operating_point
+from engines.torsion.assembly import dual_mass_operating_point, throw_moments
 from engines.torsion.chain import (
     INERTIA_MODELS,
     cycle_spectrum,
@@ -147,7 +148,7 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         return ModelResult(model="frequency", spec=spec, status="cancelled", message="cancelled by the caller")
 
     moments = crank_moments_nm(spec, shaft_deg)
-    eps = cycle_spectrum(moments, options.harmonics)
+    eps = cycle_spectrum(throw_moments(spec, moments), options.harmonics)
     load = float(load_moment_nm(spec, eps[:, 0].real, spec.speed_rpm))
     cycle_omega = spec.omega_rad_s * order_of_harmonic(spec)
     include = options.static_moments == "include"
@@ -196,8 +197,9 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         scalars["flywheel_section_moment_amplitude_nm"] = float(amplitude[0])
         series["flywheel_section_moment_nm"] = moment_series[0]
         series["flywheel_speed_rad_s"] = speed_series[model.flywheel_dof]
-    cylinders = [{"crank_moment_nm": moments[k], "deflection_rad": deflection_series[d]}
-                 for k, d in enumerate(model.crank_dof)]
+    dof_of_cylinder = {k: model.crank_dof[j] for j, crank in enumerate(spec.cranks) for k in crank.cylinders}
+    cylinders = [{"crank_moment_nm": moments[k], "deflection_rad": deflection_series[dof_of_cylinder[k]]}
+                 for k in range(spec.n_cylinders)]
     warnings = [*model.notes, *unbalance_warning(load, float(eps[:, 0].real.sum()), alpha)]
     scalars.update(drivetrain_scalars(spec, model))
     if len(md.damping_ratios) != len(md.natural_frequencies_hz):

@@ -46,6 +46,7 @@ from engines.gas.pressure import default_tables, gas_force_n
 from engines.kinetostatic.forces import crank_angles_rad
 from engines.kinetostatic.kinematics import slider_crank
 from engines.kinetostatic.model import shaft_grid_deg
+from engines.torsion.assembly import throw_moments
 from engines.torsion.chain import cycle_spectrum, equivalent_model, forced_response, load_moment_nm, modes, synthesise
 from engines.torsion.response import check_harmonics, drivetrain_scalars, order_of_harmonic, resolve_inertia_model
 
@@ -101,11 +102,11 @@ def gas_knot_speeds(spec: Cranktrain) -> np.ndarray:
 def excitation_spectra(spec: Cranktrain, speeds_rpm, harmonics: int, step_deg: float = 0.5) -> np.ndarray:
     """DFT coefficients (:func:`~engines.torsion.chain.cycle_spectrum`) of the crank moments at many speeds.
 
-    Returns (S, n_cyl, harmonics + 1); equal to ``cycle_spectrum(crank_moments_nm(spec, grid, speed))`` at
-    every speed (module docstring, step 1). The crank moment is evaluated as in
-    :func:`engines.kinetostatic.forces.cylinder_forces` at zero angular acceleration, ``(F_G - m_osc u'' w^2) u'``:
-    the mass part ``-m_osc u'' u'`` per unit ``w^2`` once, the gas part ``F_G u'`` once per gas table; the tests
-    hold this to the direct call.
+    Returns (S, n_cranks, harmonics + 1); equal to ``cycle_spectrum(throw_moments(spec, crank_moments_nm(spec, grid,
+    speed)))`` at every speed (module docstring, step 1; the cylinders of a shared pin summed on their throw). The
+    crank moment is evaluated as in :func:`engines.kinetostatic.forces.cylinder_forces` at zero angular acceleration,
+    ``(F_G - m_osc u'' w^2) u'``: the mass part ``-m_osc u'' u'`` per unit ``w^2`` once, the gas part ``F_G u'`` once
+    per gas table; the tests hold this to the direct call.
     """
     speeds = np.atleast_1d(np.asarray(speeds_rpm, dtype=float))
     grid = shaft_grid_deg(spec, step_deg)
@@ -117,7 +118,7 @@ def excitation_spectra(spec: Cranktrain, speeds_rpm, harmonics: int, step_deg: f
     signals[0] = -spec.oscillating_mass_kg * kin.ddu * kin.du
     for j, k in enumerate(knots):
         signals[j + 1] = gas_force_n(spec, grid, k) * kin.du
-    basis = cycle_spectrum(signals, harmonics)
+    basis = cycle_spectrum(throw_moments(spec, signals), harmonics)
     weights = np.zeros((speeds.size, knots.size + 1))
     weights[:, 0] = rpm_to_rad_s(speeds) ** 2
     if knots.size == 1:
