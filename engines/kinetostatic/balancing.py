@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engines.core.signals import totals_spectra
 from engines.description.cranktrain import Cranktrain
 
 ORDERS = tuple(k / 2 for k in range(1, 25))  # Orders of the per-order tables: 0.5, 1, ..., 12.
@@ -115,22 +116,31 @@ def with_balancing(spec: Cranktrain, series: dict, shaft_deg: np.ndarray, omega_
     return out
 
 
+def rotating_from_spectra(vertical: np.ndarray, horizontal: np.ndarray, cycle_deg: float,
+                          orders=ORDERS) -> tuple[np.ndarray, np.ndarray]:
+    """``(W_+, W_-)`` from the one-sided spectra ``rfft(x) / n`` of the two real components (n samples over one
+    cycle): ``W_+ = V_j + i H_j``, ``W_- = conj(V_j) + i conj(H_j)`` at ``j = order * revolutions``."""
+    samples = 2 * (vertical.size - 1)  # an even grid; an odd one has 2 (size - 1) + 1 samples
+    index = np.asarray(orders, dtype=float) * (cycle_deg / 360.0)
+    whole = np.rint(index)
+    valid = (np.abs(index - whole) <= 1e-9) & (2 * whole < samples)  # e.g. no half orders in a two-stroke cycle
+    j = np.where(valid, whole, 0).astype(int)
+    v, h = vertical[j], horizontal[j]
+    return np.where(valid, v + 1j * h, 0.0), np.where(valid, v.conj() + 1j * h.conj(), 0.0)
+
+
 def rotating_components(vertical: np.ndarray, horizontal: np.ndarray, cycle_deg: float,
                         orders=ORDERS) -> tuple[np.ndarray, np.ndarray]:
     """``(W_+, W_-)``: complex coefficients of ``w = vertical + i horizontal`` turning with and
     against the crank at each order (per revolution), from samples uniform over one cycle."""
-    w = np.asarray(vertical, dtype=float) + 1j * np.asarray(horizontal, dtype=float)
-    spectrum = np.fft.fft(w) / w.size
-    index = np.asarray(orders, dtype=float) * (cycle_deg / 360.0)
-    whole = np.rint(index)
-    valid = (np.abs(index - whole) <= 1e-9) & (2 * whole < w.size)  # e.g. no half orders in a two-stroke cycle
-    j = np.where(valid, whole, 0).astype(int)
-    return np.where(valid, spectrum[j], 0.0), np.where(valid, spectrum[-j], 0.0)
+    both = np.array([vertical, horizontal], dtype=float)
+    v, h = np.fft.rfft(both, axis=-1) / both.shape[-1]
+    return rotating_from_spectra(v, h, cycle_deg, orders)
 
 
-def order_magnitudes(vertical, horizontal, cycle_deg: float, orders=ORDERS) -> np.ndarray:
-    """Major semi-axis ``|W_+| + |W_-|`` of each order's ellipse."""
-    forward, backward = rotating_components(vertical, horizontal, cycle_deg, orders)
+def _magnitudes(spectra: dict, vertical: str, horizontal: str, cycle_deg: float) -> np.ndarray:
+    """Major semi-axis ``|W_+| + |W_-|`` of each order's ellipse, from :func:`engines.core.signals.totals_spectra`."""
+    forward, backward = rotating_from_spectra(spectra[vertical], spectra[horizontal], cycle_deg)
     return np.abs(forward) + np.abs(backward)
 
 
@@ -141,21 +151,22 @@ def removed_share(before: np.ndarray, after: np.ndarray) -> np.ndarray:
     return np.where(present, 1.0 - after / np.where(present, before, 1.0), 0.0)
 
 
-def order_scalars(series: dict, unbalanced: dict | None, cycle_deg: float) -> dict:
+def order_scalars(series: dict, unbalanced: dict | None, cycle_deg: float, spectra: dict | None = None) -> dict:
     """Per-order tables (orders 0.5 ... 12) of the free-force and free-moment amplitudes, before
     and after balancing, and the share of each order the balancing removes.
 
     ``series`` holds the engine totals; ``unbalanced`` the same totals without the balancing (None:
-    the engine has none, so before = after)."""
-    after_f = order_magnitudes(series["free_force_vertical_n"], series["free_force_horizontal_n"], cycle_deg)
-    after_m = order_magnitudes(series["free_moment_transverse_nm"], series["free_moment_vertical_nm"], cycle_deg)
+    the engine has none, so before = after); ``spectra`` those of ``series`` if already computed
+    (:func:`engines.core.signals.totals_spectra`)."""
+    forces, moments = ("free_force_vertical_n", "free_force_horizontal_n"), ("free_moment_transverse_nm",
+                                                                             "free_moment_vertical_nm")
+    after = totals_spectra(series) if spectra is None else spectra
+    after_f, after_m = _magnitudes(after, *forces, cycle_deg), _magnitudes(after, *moments, cycle_deg)
     if unbalanced is None:
         before_f, before_m = after_f, after_m
     else:
-        before_f = order_magnitudes(unbalanced["free_force_vertical_n"], unbalanced["free_force_horizontal_n"],
-                                    cycle_deg)
-        before_m = order_magnitudes(unbalanced["free_moment_transverse_nm"], unbalanced["free_moment_vertical_nm"],
-                                    cycle_deg)
+        before = totals_spectra(unbalanced)
+        before_f, before_m = _magnitudes(before, *forces, cycle_deg), _magnitudes(before, *moments, cycle_deg)
     return {
         "orders": list(ORDERS),
         "free_force_by_order_n": after_f.tolist(),

@@ -57,10 +57,10 @@ def main_bearing_positions_m(spec: Cranktrain) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([[2 * zs[0] - mids[0]], mids, [2 * zs[-1] - mids[-1]]]), order
 
 
-def _lever(z: np.ndarray, left: float, right: float) -> np.ndarray:
-    """Share of forces at axial positions z carried by the right-hand bearing (lever rule)."""
+def _lever(z: np.ndarray, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """Share of forces at axial positions z carried by the right-hand bearing (lever rule), elementwise."""
     span = right - left
-    return np.full_like(z, 0.5) if span < COINCIDENT_M else (z - left) / span
+    return np.where(span < COINCIDENT_M, 0.5, (z - left) / np.where(span < COINCIDENT_M, 1.0, span))
 
 
 def split_matrices(spec: Cranktrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -68,16 +68,22 @@ def split_matrices(spec: Cranktrain) -> tuple[np.ndarray, np.ndarray, np.ndarray
     (n_bearings, n_cylinders) and at each throw's (n_bearings, n_cranks) that each main bearing carries."""
     positions, order = main_bearing_positions_m(spec)
     cranks = spec.cranks
+    rank = np.empty(order.size, dtype=int)
+    rank[order] = np.arange(order.size)  # throw j sits between bearings rank[j] and rank[j] + 1
+    throw_of = np.empty(spec.n_cylinders, dtype=int)
+    for j, crank in enumerate(cranks):
+        throw_of[list(crank.cylinders)] = j
+
+    def shares(z, p):
+        return _lever(z, positions[p], positions[p + 1])
+
     per_cylinder = np.zeros((positions.size, spec.n_cylinders))
     per_crank = np.zeros((positions.size, len(cranks)))
-    for p, j in enumerate(order):
-        left, right = positions[p], positions[p + 1]
-        rows = list(cranks[j].cylinders)
-        share = _lever(np.array([spec.cylinders[k].axial_position_m for k in rows]), left, right)
-        per_cylinder[p, rows] = 1.0 - share
-        per_cylinder[p + 1, rows] = share
-        share = _lever(np.array([cranks[j].axial_position_m]), left, right)[0]
-        per_crank[p, j], per_crank[p + 1, j] = 1.0 - share, share
+    for matrix, z, p in ((per_cylinder, np.array([c.axial_position_m for c in spec.cylinders]), rank[throw_of]),
+                         (per_crank, np.array([c.axial_position_m for c in cranks]), rank)):
+        share = shares(z, p)
+        columns = np.arange(z.size)
+        matrix[p, columns], matrix[p + 1, columns] = 1.0 - share, share
     return per_cylinder, per_crank, positions
 
 
@@ -100,12 +106,21 @@ def bearing_loads(spec: Cranktrain, forces: CylinderForces, shaft_deg: np.ndarra
         ex, ey = forces.pin_x, forces.pin_y
     rod_big = spec.rotating_mass_kg - m.crank_rotating_kg
     radial, tangential = r * omega**2, r * alpha
+    steady = alpha.ndim == 0 and alpha == 0.0  # constant speed: the alpha terms vanish and are skipped
     fp, ft = forces.piston_force_n, forces.side_force_n
-    big_x = -fp * ax + ft * ay + rod_big * (radial * ex - tangential * ey)
-    big_y = -fp * ay - ft * ax + rod_big * (radial * ey + tangential * ex)
     pin_axial = forces.gas_force_n - m.piston_kg * forces.piston_acceleration_m_s2
-    small_x = pin_axial * ax - ft * ay
-    small_y = pin_axial * ay + ft * ax
+    if np.any(bank):
+        big_x, big_y = -fp * ax + ft * ay, -fp * ay - ft * ax
+        small_x, small_y = pin_axial * ax - ft * ay, pin_axial * ay + ft * ax
+    else:  # every cylinder upright (axis (0, 1)): the same terms without the zeros
+        big_x, big_y = ft.copy(), -fp
+        small_x, small_y = -ft, pin_axial
+    if steady:
+        big_x += rod_big * (radial * ex)
+        big_y += rod_big * (radial * ey)
+    else:
+        big_x += rod_big * (radial * ex - tangential * ey)
+        big_y += rod_big * (radial * ey + tangential * ex)
 
     per_cylinder, per_crank, positions = split_matrices(spec)
     main_x, main_y = per_cylinder @ big_x, per_cylinder @ big_y

@@ -110,18 +110,29 @@ def cylinder_forces(
     m_osc, r = spec.oscillating_mass_kg, g.crank_radius_m
     m_rot = cylinder_rotating_mass_kg(spec)
 
-    accel = kin.ddu * omega**2 + kin.du * alpha
+    steady = alpha.ndim == 0 and alpha == 0.0  # constant speed: the alpha terms vanish and are skipped
+    accel = kin.ddu * omega**2 if steady else kin.ddu * omega**2 + kin.du * alpha
     piston_force = gas_force_n - m_osc * accel
     rod_force = piston_force / kin.cos_beta
     cos_theta, sin_theta = kin.cos_theta, kin.sin_theta
 
     bank = np.deg2rad([c.bank_deg for c in spec.cylinders])[:, None]
-    axis_x, axis_y = np.sin(bank), np.cos(bank)
-    pin_x = sin_theta * axis_y + cos_theta * axis_x  # sin(theta + bank)
-    pin_y = cos_theta * axis_y - sin_theta * axis_x  # cos(theta + bank)
     centrifugal = m_rot * r * omega**2
-    tangential_inertia = m_rot * r * alpha
     axial_inertia = m_osc * accel
+    if np.any(bank):
+        axis_x, axis_y = np.sin(bank), np.cos(bank)
+        pin_x = sin_theta * axis_y + cos_theta * axis_x  # sin(theta + bank)
+        pin_y = cos_theta * axis_y - sin_theta * axis_x  # cos(theta + bank)
+        free_y = axial_inertia * axis_y + centrifugal * pin_y
+        free_x = axial_inertia * axis_x + centrifugal * pin_x
+    else:  # every cylinder upright (axis (0, 1)): the same terms without the zeros
+        pin_x, pin_y = sin_theta, cos_theta
+        free_y = axial_inertia + centrifugal * pin_y
+        free_x = centrifugal * pin_x
+    if not steady:
+        tangential_inertia = m_rot * r * alpha
+        free_y = free_y + tangential_inertia * pin_x
+        free_x = free_x - tangential_inertia * pin_y
     return CylinderForces(
         crank_angle_rad=theta,
         piston_travel_m=kin.u,
@@ -136,8 +147,8 @@ def cylinder_forces(
         gas_moment_nm=gas_force_n * kin.du,
         mass_moment_nm=-axial_inertia * kin.du,
         crank_moment_nm=piston_force * kin.du,
-        free_force_vertical_n=axial_inertia * axis_y + centrifugal * pin_y + tangential_inertia * pin_x,
-        free_force_horizontal_n=axial_inertia * axis_x + centrifugal * pin_x - tangential_inertia * pin_y,
+        free_force_vertical_n=free_y,
+        free_force_horizontal_n=free_x,
         pin_x=pin_x,
         pin_y=pin_y,
     )
@@ -151,17 +162,6 @@ def free_moments_nm(spec: Cranktrain, forces: CylinderForces) -> tuple[np.ndarra
     """
     z = np.array([c.axial_position_m for c in spec.cylinders])[:, None]
     return (z * forces.free_force_vertical_n).sum(axis=0), (z * forces.free_force_horizontal_n).sum(axis=0)
-
-
-def order_amplitudes(signal: np.ndarray, cycle_deg: float, orders: tuple[int, ...]) -> dict[int, float]:
-    """Amplitudes of crankshaft orders (per revolution) of a signal sampled uniformly over one cycle."""
-    spectrum = np.fft.rfft(signal) / signal.size
-    revolutions = int(round(cycle_deg / 360.0))
-    out = {}
-    for k in orders:
-        j = k * revolutions
-        out[k] = float(2.0 * abs(spectrum[j])) if j < spectrum.size else 0.0
-    return out
 
 
 def total_series(spec: Cranktrain, forces: CylinderForces) -> dict[str, np.ndarray]:

@@ -14,7 +14,7 @@ import numpy as np
 from engines.core import options as opt
 from engines.core.cost import FLOAT_BYTES, Cost
 from engines.core.results import ModelResult
-from engines.core.signals import free_force_scalars, torque_scalars
+from engines.core.signals import free_force_scalars, torque_scalars, totals_spectra
 from engines.core.units import rpm_to_rad_s
 from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
@@ -60,6 +60,7 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
     loads = bearing_loads(spec, forces, shaft_deg, omega)
     load_series, load_cylinders = bearing_series(loads)
     series.update(load_series)
+    spectra = totals_spectra(series)  # one transform for the order amplitudes and the per-order tables
     scalars = {
         "speed_rpm": spec.speed_rpm,
         "omega_rad_s": omega,
@@ -68,8 +69,8 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
         **torque_scalars(series["torque_nm"]),
         "gas_torque_mean_nm": float(series["gas_torque_nm"].mean()),
         "mass_torque_mean_nm": float(forces.mass_moment_nm.sum(axis=0).mean()),
-        **free_force_scalars(series, spec.cycle_deg),
-        **order_scalars(series, unbalanced, spec.cycle_deg),
+        **free_force_scalars(series, spec.cycle_deg, spectra),
+        **order_scalars(series, unbalanced, spec.cycle_deg, spectra),
         **bearing_scalars(loads),
     }
     return ModelResult(
