@@ -5,7 +5,8 @@ import * as api from "./api.js";
 import { MODEL_STYLE } from "./plots.js";
 import { fmt } from "./units.js";
 
-const POLL_MS = 250; // Interval between status polls of a running job.
+const POLL_MS = 250; // Longest interval between status polls of a running job ...
+const FIRST_POLL_MS = 20; // ... the first comes this soon and the interval doubles: a quick job shows at once.
 const DONE = new Set(["succeeded", "failed", "cancelled"]);
 
 /** The full tag of a run: "J_F=1 kg m² · 4000 rpm". */
@@ -99,8 +100,10 @@ export class Runs {
   }
 
   async poll(run) {
+    let wait = FIRST_POLL_MS;
     while (!DONE.has(run.status)) {
-      await new Promise((r) => setTimeout(r, POLL_MS));
+      await new Promise((r) => setTimeout(r, wait));
+      wait = Math.min(POLL_MS, 2 * wait);
       if (run.status === "cancelling") continue;
       const job = await api.getJob(run.jobId);
       if (run.status === "cancelling" && !DONE.has(job.status)) continue;
