@@ -10,7 +10,15 @@ running" (goal below 20 ms):
 - concurrent: 50 jobs posted at once; POST latency, and per job the dispatcher pick-up (claim
   minus the later of its creation and the last time a worker slot freed) plus the process start.
 
-Run: ``python -m bench.bench_api [--jobs 50] [--workers N]`` (from the repository root).
+- submit to result (issue 17), idle warm server: a job POSTed, its status polled every 2 ms, its result
+  fetched; ``kinetostatic`` of thesis-4cyl-gas (goal below 50 ms) and ``mbs`` of thesis-2cyl-gas (goal: within
+  100 ms of the same solve in this process, measured in the same run).
+- sweep through the API (issue 17): 16 MBS steady states of thesis-2cyl-gas (flywheel 0.5 .. 2 kg m^2) on a pool
+  of 2 processes inside the job, against the same sweep run serially in this process (goal: 1.7x the
+  throughput); then the same sweep through a server whose CRANKSIM_DASK_SCHEDULER names a LocalCluster of 2
+  worker processes (first run: the Dask workers import the engines and load the kernels; second: warm).
+
+Run: ``python -m bench.bench_api [--jobs 50] [--workers N] [--no-sweep]`` (from the repository root).
 """
 
 import argparse
@@ -23,14 +31,25 @@ from datetime import datetime
 from pathlib import Path
 
 import httpx
+import numpy as np
 
 from engines.description.cranktrain import to_dict
+from engines.models import run_model
 from engines.presets import preset
+from engines.studies.sweep import SweepOptions, run_sweep
 from tests.backend.server import Server
 
 TARGET_MS = 20.0  # Issue 7: API overhead per job, submit to running.
 IDLE_JOBS = 20  # Jobs of the idle measurement.
 FINAL = ("succeeded", "failed", "cancelled")
+LATENCY_JOBS = 15  # Jobs of each submit-to-result measurement.
+RESULT_POLL_S = 0.002  # Status poll period of the submit-to-result client.
+KINETOSTATIC_TARGET_MS = 50.0  # Issue 17: kinetostatic submit to result, idle warm server.
+MBS_EXTRA_TARGET_MS = 100.0  # Issue 17: mbs submit to result minus the same solve in this process.
+SWEEP_POINTS = 16  # Issue 17: MBS steady states of the API sweep.
+SWEEP_WORKERS = 2  # Processes of the API sweep's pool and workers of the Dask cluster.
+SWEEP_TARGET_RATIO = 1.7  # Issue 17: API sweep throughput over the serial sweep in one process.
+SWEEP_REPEATS = 2  # Serial and API sweeps run alternately this often; the best of each counts (shared cores).
 
 
 def ts(text: str | None) -> float | None:
@@ -123,10 +142,135 @@ def concurrent(client: httpx.Client, url: str, spec: dict, n: int) -> None:
     print("  " + summary("model run + result encoding", run))
 
 
+def submit_to_result(client: httpx.Client, body: dict) -> tuple[float, dict]:
+    """Seconds from the POST to the last byte of the result, and the finished job."""
+    started = time.perf_counter()
+    job_id = client.post("/api/jobs", json=body).json()["id"]
+    while (job := client.get(f"/api/jobs/{job_id}").json())["status"] not in FINAL:
+        time.sleep(RESULT_POLL_S)
+    client.get(f"/api/jobs/{job_id}/result").raise_for_status()
+    return time.perf_counter() - started, job
+
+
+def latency(client: httpx.Client, model: str, spec: dict, options: dict | None = None,
+            count: int = LATENCY_JOBS) -> tuple[list[float], dict]:
+    out, job = [], {}
+    for k in range(count):
+        body = {"model": model, "spec": dict(spec, name=f"latency {k} {time.time()}"), "options": options or {}}
+        elapsed, job = submit_to_result(client, body)
+        assert job["status"] == "succeeded", job["message"]
+        out.append(elapsed)
+        time.sleep(0.2)  # idle between jobs: the spares are refilled
+    return out, job
+
+
+def in_process(model: str, spec, count: int = 5) -> list[float]:
+    run_model(model, spec)  # warm-up
+    out = []
+    for _ in range(count):
+        started = time.perf_counter()
+        run_model(model, spec)
+        out.append(time.perf_counter() - started)
+    return out
+
+
+def submit_to_result_section(client: httpx.Client) -> None:
+    spec4, spec2 = preset("thesis-4cyl-gas"), preset("thesis-2cyl-gas")
+    print("\nsubmit to result, idle warm server (POST, status polled every 2 ms, result fetched):")
+    kin, job = latency(client, "kinetostatic", to_dict(spec4))
+    kin_ms = statistics.median(kin) * 1e3
+    print("  " + summary("kinetostatic thesis-4cyl-gas", kin))
+    print(f"    job timings (last): { {k: round(v * 1e3, 1) for k, v in job['timings'].items()} } ms")
+    verdict = "meets" if kin_ms < KINETOSTATIC_TARGET_MS else "MISSES"
+    print(f"    median {verdict} the {KINETOSTATIC_TARGET_MS:g} ms goal")
+    solve, mbs = [], []
+    for _ in range(3):  # alternately, so that both see the same load of the machine
+        solve += in_process("mbs", spec2, count=3)
+        mbs += latency(client, "mbs", to_dict(spec2), count=5)[0]
+    extra_ms = (statistics.median(mbs) - statistics.median(solve)) * 1e3
+    print("  " + summary("mbs thesis-2cyl-gas", mbs))
+    print("  " + summary("  the same solve in this process", solve))
+    print(f"    median submit to result minus median solve: {extra_ms:.1f} ms"
+          f" ({'meets' if extra_ms < MBS_EXTRA_TARGET_MS else 'MISSES'} the {MBS_EXTRA_TARGET_MS:g} ms goal)")
+
+
+def _solve(_=None) -> float:
+    started = time.perf_counter()
+    run_model("mbs", preset("thesis-2cyl-gas"))
+    return time.perf_counter() - started
+
+
+def free_cores(single_s: float, solves: int = 4) -> float:
+    """Cores this run gets: 2 processes forked from this one solving ``solves`` times each, work over wall time."""
+    import concurrent.futures as cf
+    import multiprocessing
+
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        list(pool.map(_solve, range(2)))  # started and warm
+        started = time.perf_counter()
+        list(pool.map(_solve, range(2 * solves)))
+        return 2 * solves * single_s / (time.perf_counter() - started)
+
+
+def sweep_options() -> dict:
+    inertias = [float(f"{j:.6g}") for j in np.linspace(0.5, 2.0, SWEEP_POINTS)]
+    return {"model": "mbs", "metrics": ["cyclic_irregularity", "section_moment_amplitudes"],
+            "parameters": {"flywheel.inertia_kgm2": inertias}, "workers": SWEEP_WORKERS}
+
+
+def api_sweep(client: httpx.Client, name: str) -> tuple[float, dict]:
+    body = {"model": "sweep", "spec": dict(to_dict(preset("thesis-2cyl-gas")), name=name), "options": sweep_options()}
+    elapsed, job = submit_to_result(client, body)
+    assert job["status"] == "succeeded", job["message"]
+    scalars = client.get(f"/api/jobs/{job['id']}/result").json()["scalars"]
+    assert scalars["succeeded"] == SWEEP_POINTS, scalars["rows"][0]["message"]
+    return elapsed, scalars
+
+
+def sweep_section(client: httpx.Client, data_dir: Path) -> None:
+    spec = preset("thesis-2cyl-gas")
+    run_model("mbs", spec)  # warm-up of this process
+    serial_runs, api_runs = [], []
+    for k in range(SWEEP_REPEATS):  # alternately, so that both see the same load of the machine
+        started = time.perf_counter()
+        serial = run_sweep(spec, SweepOptions(**{**sweep_options(), "executor": "serial"}))
+        serial_runs.append(time.perf_counter() - started)
+        assert serial.scalars["succeeded"] == SWEEP_POINTS
+        api_s, scalars = api_sweep(client, f"sweep {k} {time.time()}")
+        api_runs.append(api_s)
+    serial_s, api_s = min(serial_runs), min(api_runs)
+    ratio = serial_s / api_s
+    cores = free_cores(serial_s / SWEEP_POINTS)
+    print(f"\nsweep of {SWEEP_POINTS} MBS steady states, thesis-2cyl-gas (submit to result; best of {SWEEP_REPEATS},"
+          f" run alternately):")
+    print(f"  serial, this process        : {serial_s:6.2f} s = {60.0 * SWEEP_POINTS / serial_s:6.1f} points/min"
+          f" (runs {', '.join(f'{t:.2f}' for t in serial_runs)} s)")
+    print(f"  API, pool of {scalars['workers']} in the job   : {api_s:6.2f} s = {60.0 * SWEEP_POINTS / api_s:6.1f}"
+          f" points/min (runs {', '.join(f'{t:.2f}' for t in api_runs)} s), executor {scalars['executor']}:"
+          f" {ratio:.2f}x the serial throughput ({'meets' if ratio >= SWEEP_TARGET_RATIO else 'MISSES'} the"
+          f" {SWEEP_TARGET_RATIO:g}x goal)")
+    print(f"  cores free for this run (2 forked processes solving at once): {cores:.2f} of 2")
+    try:
+        from dask.distributed import LocalCluster
+    except ImportError:
+        print("  Dask: skipped (dask.distributed is not installed)")
+        return
+    with LocalCluster(n_workers=SWEEP_WORKERS, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        env = {"CRANKSIM_DASK_SCHEDULER": cl.scheduler_address}
+        with Server(data_dir / "dask", workers=2, env=env) as server, \
+                httpx.Client(base_url=server.url, timeout=60) as dask_client:
+            for run in ["first run (workers cold)"] + [f"warm run {k + 1}" for k in range(SWEEP_REPEATS)]:
+                dask_s, scalars = api_sweep(dask_client, f"dask {run} {time.time()}")
+                print(f"  API, Dask LocalCluster of {SWEEP_WORKERS} processes, {run}: {dask_s:6.2f} s ="
+                      f" {60.0 * SWEEP_POINTS / dask_s:6.1f} points/min, executor {scalars['executor']}:"
+                      f" {serial_s / dask_s:.2f}x the serial throughput")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=50)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--no-sweep", action="store_true", help="skip the sweep section")
     args = parser.parse_args()
     spec = to_dict(preset("thesis-4cyl-gas"))
     with tempfile.TemporaryDirectory() as tmp, Server(Path(tmp) / "data", workers=args.workers) as server:
@@ -141,6 +285,9 @@ def main() -> None:
             print("  " + summary("  worker process start", idle["process"]))
             verdict = "meets" if statistics.median(idle["total"]) * 1e3 < TARGET_MS else "MISSES"
             print(f"  median {verdict} the {TARGET_MS:g} ms goal")
+            submit_to_result_section(client)
+            if not args.no_sweep:
+                sweep_section(client, Path(tmp))
             concurrent(client, server.url, spec, args.jobs)
 
 
