@@ -60,3 +60,13 @@ def stage_interval_rad(dual_mass: DualMass, twist_rad: float) -> tuple[float, fl
     k = int(np.searchsorted(edges, abs(twist_rad), side="right"))
     bounds = np.concatenate([[0.0], edges, [np.inf]])
     return float(bounds[k]), float(bounds[k + 1])
+
+
+def deadband_stages(dual_mass: DualMass) -> list[tuple[float, float]]:
+    """The spring curve as a sum of dead-band springs ``k_i sign(t) max(|t| - gap_i, 0)``: ``[(gap_i [rad], k_i
+    [Nm/rad])]``, gap 0 first, each k the change of slope at its break (the stop's stiffness at ``stop_deg``).
+    :func:`spring_moment_nm` equals their sum at every twist (a test checks it)."""
+    edges, slopes = _breaks(dual_mass)
+    gaps = [0.0, *edges.tolist()]
+    steps = np.diff(np.concatenate([[0.0], slopes]))
+    return [(float(g), float(k)) for g, k in zip(gaps, steps, strict=True) if k != 0.0]

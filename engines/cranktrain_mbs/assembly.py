@@ -11,10 +11,11 @@ Built from the description with the elements of :mod:`engines.mbs`:
   the gas force ``gas{k}`` between piston and block (the built-in ``Fourier`` law of the angle of
   ``crank{k}``: the GasCurve's series times the piston area, so the run stays on the compiled path
   and the Newton matrix has the force's derivative by the crank angle);
-- crankshaft sections: rotational spring-dampers ``section{k}`` between neighbouring cranks,
-  absolute dampers ``damper{k}`` between crank and block; the flywheel inertia on crank 1 (or the
-  body ``flywheel`` behind the section ``flywheel_shaft``); the load moment on crank 1 against
-  ground, or (option ``constant_speed``) constant-angular-velocity drivers on every crank instead.
+- the torsional chain (:mod:`.drivetrain`, the frequency model's chain): crankshaft sections ``section{k}``
+  between neighbouring cranks, absolute dampers ``damper{k}``, the flywheel inertia on crank 1 (or the body
+  ``flywheel`` behind the section ``flywheel_shaft``), free-end disks, damper rings, the dual-mass flywheel
+  and the driveline; the load moment on the load end of the chain (``drivetrain.load_body``) against ground,
+  or (option ``constant_speed``) constant-angular-velocity drivers on every crank instead.
 
 The run-up's dynamometer drive is the built-in ``Ramp`` law of a ``Moment``. The reported cycles get the
 consistent index-1 velocities and multipliers (``engines.mbs.recover``), so the free forces and the torque
@@ -34,10 +35,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from engines.core import loads
-from engines.cranktrain_mbs.drivetrain import refuse_unsupported
+from engines.cranktrain_mbs.drivetrain import Chain, add_chain, plan_chain, section_histories
 from engines.cranktrain_mbs.layout import add_balance_shafts, add_crank, pin_loads
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
+from engines.description.drivetrain import crank_inertias_kgm2, is_default_drivetrain
 from engines.gas.pressure import gas_curve, mean_gas_moment_nm
 from engines.kinetostatic.kinematics import slider_crank
 from engines.mbs import (
@@ -52,7 +54,6 @@ from engines.mbs import (
     PrismaticJoint,
     RevoluteJoint,
     RigidBody,
-    RotationalSpringDamper,
 )
 
 BLOCK_MASS_KG = 100.0  # Mass of the engine block body; it is fixed, so the value only scales nothing.
@@ -68,9 +69,9 @@ class CranktrainModel:
     system: MultibodySystem
     spec: Cranktrain
     pin_offsets_rad: np.ndarray  # psi_k - shaft angle, per crank
-    flywheel_body: str | None
-    section_stiffness: tuple[float, ...]
-    section_damping: tuple[float, ...]
+    chain: Chain  # the torsional chain: its bodies, sections and names
+    body_offsets: dict  # body of the chain -> its angle at shaft angle 0 without deflection [rad]
+    absolute_reference_rad_s: float | None  # the speed the absolute dampers refer to (None: the block)
 
 
 def pin_offsets_rad(spec: Cranktrain) -> np.ndarray:
@@ -117,32 +118,39 @@ def gas_force_law(spec: Cranktrain, k: int, offset_rad: float, body: str | None 
 
 
 def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = None,
-                load: Moment | None = None) -> CranktrainModel:
-    """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``.
+                load: Moment | None = None, absolute_reference_rad_s: float | None = None) -> CranktrainModel:
+    """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``, the chain
+    twisted by its static deflection (:mod:`.drivetrain`).
 
-    ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the
-    description's load on crank 1 when given (the run-up's drive)."""
-    refuse_unsupported(spec)
+    ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the description's load
+    on the load body when given (the run-up's drive); ``absolute_reference_rad_s``: the speed the absolute
+    dampers act about (None: dampers to the block)."""
     options = options or MbsOptions()
     g, m = spec.geometry, spec.masses
     r, l, e = g.crank_radius_m, g.rod_length_m, g.pin_offset_m
     offsets = pin_offsets_rad(spec)
+    # drivers hold the cranks rigid; the thesis' chain starts untwisted as it always did (its results unchanged)
+    rigid_start = options.constant_speed or is_default_drivetrain(spec)
+    chain = plan_chain(spec, options.stiffness_factor, twisted=not rigid_start)
+    n = spec.n_cranks
+    body_offsets = {body: float(offsets[0]) for body in chain.element_bodies}
+    body_offsets.update({f"crank{j}": float(offsets[j - 1]) for j in range(1, n + 1)})
+    built = offsets + np.array([chain.deflection[f"crank{j}"] for j in range(1, n + 1)])  # angles at the start
     s = MultibodySystem()
     s.add_body(RigidBody("block", mass=BLOCK_MASS_KG, inertia=BLOCK_INERTIA_KGM2))
     s.add_joint(FixedJoint("mount", body_i="block", body_j=GROUND))
     lumped_flywheel = spec.flywheel.stiffness_nm_per_rad is None
-    n = spec.n_cranks
+    own = crank_inertias_kgm2(spec)
     pin_points = []
     for j in range(1, n + 1):
-        psi = float(offsets[j - 1])
-        inertia = m.crank_inertia_kgm2 + (spec.flywheel.inertia_kgm2 if j == 1 and lumped_flywheel else 0.0)
-        pin_points.append(add_crank(s, spec, j, psi, inertia, omega0))
+        inertia = own[j - 1] + (spec.flywheel.inertia_kgm2 if j == 1 and lumped_flywheel else 0.0)
+        pin_points.append(add_crank(s, spec, j, float(built[j - 1]), inertia, omega0))
     add_balance_shafts(s, spec, omega0, options.constant_speed)
     cranks_of = crank_number(spec)
     for k, cyl in enumerate(spec.cylinders, start=1):
         j = cranks_of[k - 1]
         crank, pin_point = f"crank{j}", pin_points[j - 1]
-        psi = float(offsets[j - 1])
+        psi = float(built[j - 1])
         bank = math.radians(cyl.bank_deg)
         theta = psi - bank  # crank angle from the cylinder axis
         pin = _rot(psi, 0.0, r)
@@ -182,24 +190,7 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
             s.add_force(PointForce(f"gas{k}", body_i="block", body_j=f"piston{k}",
                                    direction=(math.sin(bank), -math.cos(bank)), law=law))
 
-    shaft = spec.crankshaft
-    stiffness = tuple(c * options.stiffness_factor for c in shaft.stiffness_nm_per_rad)
-    for k in range(1, n):
-        s.add_force(RotationalSpringDamper(f"section{k}", body_i=f"crank{k}", body_j=f"crank{k + 1}",
-                                           stiffness=stiffness[k - 1],
-                                           damping=shaft.relative_damping_nms_per_rad[k - 1]))
-    for k, damping in enumerate(shaft.absolute_damping_nms_per_rad, start=1):
-        if damping > 0.0:
-            s.add_force(RotationalSpringDamper(f"damper{k}", body_i="block", body_j=f"crank{k}", damping=damping))
-
-    flywheel_body = None
-    if not lumped_flywheel:
-        flywheel_body = "flywheel"
-        s.add_body(RigidBody("flywheel", mass=0.0, inertia=max(spec.flywheel.inertia_kgm2, TINY_INERTIA_KGM2),
-                             theta=float(offsets[0]), omega=omega0))
-        s.add_joint(RevoluteJoint("flywheel_bearing", body_i="block", body_j="flywheel"))
-        s.add_force(RotationalSpringDamper("flywheel_shaft", body_i="flywheel", body_j="crank1",
-                                           stiffness=spec.flywheel.stiffness_nm_per_rad * options.stiffness_factor))
+    add_chain(s, chain, body_offsets, omega0, absolute_reference_rad_s)
 
     if load is not None:
         s.add_force(load)
@@ -207,10 +198,10 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
         for k in range(1, n + 1):
             s.add_joint(AngularVelocityDriver(f"driver{k}", body_i=f"crank{k}", body_j=GROUND, omega=omega0))
     elif spec.load.kind == "damping":
-        s.add_force(Moment("load", body="crank1", damping=spec.load.coefficient_nms_per_rad))
+        s.add_force(Moment("load", body=chain.load_body, damping=spec.load.coefficient_nms_per_rad))
     elif spec.load.kind in ("mean_gas", "constant"):
-        s.add_force(Moment("load", body="crank1", value=-load_moment_nm(spec)))
-    return CranktrainModel(s, spec, offsets, flywheel_body, stiffness, shaft.relative_damping_nms_per_rad)
+        s.add_force(Moment("load", body=chain.load_body, value=-load_moment_nm(spec)))
+    return CranktrainModel(s, spec, offsets, chain, body_offsets, absolute_reference_rad_s)
 
 
 @dataclass(frozen=True)
@@ -222,15 +213,13 @@ class Histories:
 
 
 def shaft_histories(model: CranktrainModel, sim) -> Histories:
-    """Crank speeds, section twists and moments against the shaft angle."""
+    """Crank speeds, every section's twist and moment (in the chain's order) against the shaft angle."""
     n = model.spec.n_cranks
     crank_theta = np.array([sim.coordinate(f"crank{k}") for k in range(1, n + 1)])
     crank_omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
     crank_alpha = np.array([sim.a[:, sim.assembly.coordinate_index[(f"crank{k}", "theta")]] for k in range(1, n + 1)])
     offsets = model.pin_offsets_rad[:, None]
-    twist = np.diff(crank_theta - offsets, axis=0)
-    section = (np.asarray(model.section_stiffness)[:, None] * twist
-               + np.asarray(model.section_damping)[:, None] * np.diff(crank_omega, axis=0))
+    twist, section = section_histories(model.chain, model.body_offsets, sim)
     signals = {
         "omega_rad_s": crank_omega[0],
         "alpha_rad_s2": crank_alpha[0],

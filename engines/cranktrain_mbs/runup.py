@@ -14,6 +14,7 @@ from engines.cranktrain_mbs.assembly import (
     build_model,
     shaft_histories,
 )
+from engines.cranktrain_mbs.drivetrain import load_body
 from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
 from engines.cranktrain_mbs.steady import initial_speed_rad_s, progress_adapter
 from engines.description.cranktrain import Cranktrain
@@ -30,11 +31,11 @@ MIN_RUNUP_CYCLES = 2  # Working cycles a run-up must cover: the first settles, a
 
 
 def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Moment:
-    """The load on crank 1 during the run-up: a constant reduced load, or the drive
+    """The load on the load body (``drivetrain.load_body``) during the run-up: a constant reduced load, or the drive
     ``M = -mean + J slope + D (w_from + slope min(t, T) - omega)`` as the built-in ramp law."""
     mean = float(mean_gas_moment_nm(spec).sum())
     if options.mode == "reduced_load":
-        return Moment("load", body="crank1", value=-options.load_fraction * mean)
+        return Moment("load", body=load_body(spec), value=-options.load_fraction * mean)
     from engines.rigid_shaft.energy import shaft_inertia_kgm2
 
     inertia = shaft_inertia_kgm2(spec)
@@ -42,7 +43,7 @@ def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> M
     w_from, w_to = rpm_to_rad_s(options.speed_from_rpm), rpm_to_rad_s(options.speed_to_rpm)
     slope = (w_to - w_from) / duration_s
     feed_forward = inertia * slope  # moment that accelerates the rigid shaft along the ramp
-    return Moment("load", body="crank1", value=-mean + feed_forward + damping * w_from, damping=damping,
+    return Moment("load", body=load_body(spec), value=-mean + feed_forward + damping * w_from, damping=damping,
                   law=Ramp(slope=damping * slope, until=duration_s))
 
 
@@ -166,7 +167,7 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     if not sim.success:
         return failed("mbs-runup", spec, f"multibody integration failed: {sim.message}", scalars=stats)
     h = shaft_histories(model, sim)
-    windows = _window_amplitudes(h, math.radians(spec.cycle_deg), spec.n_cylinders - 1)
+    windows = _window_amplitudes(h, math.radians(spec.cycle_deg), len(h.signals["section_moment_nm"]))
     if windows["speed_rpm"].size == 0:
         return failed("mbs-runup", spec, "the run-up covered fewer than two working cycles (the first settles):"
                                          " lower rate_rpm_per_s or widen the speed range", scalars=stats)

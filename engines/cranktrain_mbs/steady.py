@@ -40,6 +40,13 @@ from engines.cranktrain_mbs.assembly import (
     load_moment_nm,
     resample,
 )
+from engines.cranktrain_mbs.drivetrain import (
+    chain_scalars,
+    dissipated_power_w,
+    dual_mass_series,
+    has_dampers,
+    load_body,
+)
 from engines.cranktrain_mbs.layout import layout_series
 from engines.cranktrain_mbs.options import MbsOptions
 from engines.description.cranktrain import Cranktrain
@@ -91,20 +98,11 @@ def progress_adapter(progress, label: str, t_end: float, share: tuple[float, flo
     return report
 
 
-def _has_dampers(spec: Cranktrain) -> bool:
-    shaft = spec.crankshaft
-    return any(b > 0.0 for b in shaft.relative_damping_nms_per_rad + shaft.absolute_damping_nms_per_rad)
-
-
 def dissipated_moment_nm(model, sim, cycle_rad: float) -> float:
-    """Energy the crankshaft dampers dissipated in the last full working cycle of ``sim``, over the cycle angle
-    [Nm]: ``(sum_s b_s (w_s+1 - w_s)^2 + sum_k d_k w_k^2)`` integrated over the cycle's time / cycle angle."""
-    spec = model.spec
-    n = spec.n_cranks
-    omega = np.array([sim.velocity(f"crank{k}") for k in range(1, n + 1)])
-    relative = np.asarray(model.section_damping, dtype=float).reshape(-1, 1) * np.diff(omega, axis=0) ** 2
-    absolute = np.asarray(spec.crankshaft.absolute_damping_nms_per_rad, dtype=float)[:, None] * omega**2
-    power = relative.sum(axis=0) + absolute.sum(axis=0)
+    """Energy the chain's dampers dissipated in the last full working cycle of ``sim``, over the cycle angle
+    [Nm]: their power (:func:`engines.cranktrain_mbs.drivetrain.dissipated_power_w`) integrated over the cycle's
+    time / cycle angle."""
+    power = dissipated_power_w(model.chain, sim, model.absolute_reference_rad_s)
     shaft = sim.coordinate("crank1") - model.pin_offsets_rad[0]
     last = math.floor(shaft[-1] / cycle_rad)
     if last < 1:
@@ -125,7 +123,7 @@ class _Integration:
 
 
 def _integrate(spec, omega0, options, steps_per_rev, cycles, load, progress, label, share) -> _Integration:
-    model = build_model(spec, omega0, options, load=load)
+    model = build_model(spec, omega0, options, load=load, absolute_reference_rad_s=spec.omega_rad_s)
     rev_s = revolution_s(spec.speed_rpm)
     cycle_rad = math.radians(spec.cycle_deg)
     step = rev_s / steps_per_rev
@@ -288,7 +286,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     dissipated, load, iterations = 0.0, None, 0
     while True:
         if hold:
-            load = Moment("load", body="crank1",
+            load = Moment("load", body=load_body(spec),
                           value=-float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)))
         fraction = sum(work[:1]) * (iterations + 1) + work[1]
         run = _integrate(spec, omega0, options, steps, total, load, progress, "mbs",
@@ -298,7 +296,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         if failure is not None:
             return failure
         series, cylinders, scalars = _reduce(spec, run, options, steps)
-        if not hold or not _has_dampers(spec) or iterations >= LOAD_ITERATIONS:
+        if not hold or not has_dampers(run.model.chain) or iterations >= LOAD_ITERATIONS:
             break
         if not speed_warnings(spec, scalars, options.speed_tolerance):
             break
@@ -334,6 +332,10 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         if spec.load.kind == "damping":
             label = f" (the damping load {spec.load.coefficient_nms_per_rad:g} Nm s/rad sets the speed)"
         warnings += speed_warnings(spec, scalars, options.speed_tolerance, label)
+    chain_values, chain_warnings = chain_scalars(run.model.chain)
+    scalars.update(chain_values)
+    series.update(dual_mass_series(run.model.chain, series))
+    warnings += chain_warnings
     sim = run.sim
     return ModelResult(model="mbs", spec=spec, scalars=scalars, series=series, cylinders=cylinders,
                        message=f"integrator: {sim.path} ({sim.path_note})" if sim.path_note else "", warnings=warnings)

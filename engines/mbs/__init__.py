@@ -11,7 +11,8 @@ module                   job
 ``bodies.py``            ``RigidBody`` (mass, inertia about the CoM, initial pose and velocity)
 ``joints.py``            revolute, prismatic, fixed, angular-velocity driver, distance constraint,
                          gear (``theta_i = ratio theta_j + theta0``)
-``forces.py``            moment, rotational/translational spring-damper, point force; built-in
+``forces.py``            moment, rotational/translational spring-damper, dead-band spring, smoothed
+                         Coulomb friction, point force; built-in
                          magnitude laws ``Ramp`` (time ramp) and ``Fourier`` (series of a body angle)
 ``kernels.py``           element residuals with analytic Jacobians and Hessians (shared source of
                          the numpy and the compiled path)
@@ -29,7 +30,16 @@ module                   job
 from .batch import simulate_batch
 from .bodies import RigidBody
 from .constants import GROUND
-from .forces import Fourier, Moment, PointForce, Ramp, RotationalSpringDamper, TranslationalSpringDamper
+from .forces import (
+    DeadbandSpring,
+    Fourier,
+    Moment,
+    PointForce,
+    Ramp,
+    RotationalFriction,
+    RotationalSpringDamper,
+    TranslationalSpringDamper,
+)
 from .generalized_alpha import chung_hulbert
 from .integrator import recover, simulate
 from .joints import AngularVelocityDriver, DistanceConstraint, FixedJoint, GearJoint, PrismaticJoint, RevoluteJoint
@@ -40,6 +50,7 @@ __all__ = [
     "GROUND",
     "AngularVelocityDriver",
     "Assembly",
+    "DeadbandSpring",
     "DistanceConstraint",
     "FixedJoint",
     "GearJoint",
@@ -52,6 +63,7 @@ __all__ = [
     "Ramp",
     "RevoluteJoint",
     "RigidBody",
+    "RotationalFriction",
     "RotationalSpringDamper",
     "SimulationResult",
     "SolverStatistics",

@@ -26,9 +26,11 @@ import numpy as np
 
 from .bodies import check_body_name, check_point
 from .constants import (
+    F_DEADBAND_SPRING,
     F_DIRECTION_FORCE,
     F_LINE_FORCE,
     F_MOMENT,
+    F_ROTATIONAL_FRICTION,
     F_ROTATIONAL_SPRING_DAMPER,
     F_TRANSLATIONAL_SPRING_DAMPER,
     FORCE_PARAMETERS,
@@ -239,6 +241,51 @@ class RotationalSpringDamper(_PairForce):
 
 
 @dataclass(frozen=True)
+class DeadbandSpring(_PairForce):
+    """Rotational spring with a gap (backlash, a spring stage that engages late, an end stop).
+
+    With ``x = theta_j - theta_i - free_angle``: ``M = stiffness (x - gap)`` for ``x > gap``,
+    ``stiffness (x + gap)`` for ``x < -gap``, 0 in between, on body i and ``-M`` on body j (the sign of
+    ``RotationalSpringDamper``). A sum of them with increasing gaps is any odd piecewise-linear spring curve.
+    ``free_angle=None`` takes the initial relative angle. Units: Nm/rad, rad, rad.
+    """
+
+    stiffness: float = 0.0
+    gap: float = 0.0
+    free_angle: float | None = None
+
+    def __post_init__(self):
+        super().__post_init__()
+        object.__setattr__(self, "stiffness", _finite("stiffness", self.stiffness))
+        if not _finite("gap", self.gap) >= 0.0:
+            raise ValueError(f"gap must be >= 0, got {self.gap!r}")
+
+    def kernel(self, pose_i, pose_j):
+        free = pose_j[2] - pose_i[2] if self.free_angle is None else float(self.free_angle)
+        return F_DEADBAND_SPRING, _params(self.stiffness, self.gap, free)
+
+
+@dataclass(frozen=True)
+class RotationalFriction(_PairForce):
+    """Coulomb friction between two bodies' rotations, smoothed: ``M = friction tanh((w_j - w_i) / slip_speed)``
+    on body i, ``-M`` on body j. Below the slip speed [rad/s] the moment is viscous-like (slope
+    ``friction / slip_speed``), so a sticking contact creeps at a speed of that order instead of sticking."""
+
+    friction: float = 0.0
+    slip_speed: float = 0.01
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not _finite("friction", self.friction) >= 0.0:
+            raise ValueError(f"friction must be >= 0, got {self.friction!r}")
+        if not _finite("slip_speed", self.slip_speed) > 0.0:
+            raise ValueError(f"slip_speed must be > 0, got {self.slip_speed!r}")
+
+    def kernel(self, pose_i, pose_j):
+        return F_ROTATIONAL_FRICTION, _params(self.friction, self.slip_speed)
+
+
+@dataclass(frozen=True)
 class PointForce(_PairForce):
     """Force of magnitude F [N] between point_i on body i and point_j on body j.
 
@@ -314,4 +361,5 @@ class TranslationalSpringDamper(_PairForce):
         )
 
 
-FORCE_TYPES = (Moment, RotationalSpringDamper, PointForce, TranslationalSpringDamper)
+FORCE_TYPES = (Moment, RotationalSpringDamper, PointForce, TranslationalSpringDamper, DeadbandSpring,
+               RotationalFriction)

@@ -34,9 +34,11 @@ from .constants import (
     C_GEAR,
     C_PRISMATIC,
     C_REVOLUTE,
+    F_DEADBAND_SPRING,
     F_DIRECTION_FORCE,
     F_LINE_FORCE,
     F_MOMENT,
+    F_ROTATIONAL_FRICTION,
     F_ROTATIONAL_SPRING_DAMPER,
     F_TRANSLATIONAL_SPRING_DAMPER,
     FOURIER_HEADER,
@@ -184,10 +186,23 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
         Q[2] = value - p[1] * ve[2]
         dQdv[2, 2] = -p[1]
         return
-    if ftype == F_ROTATIONAL_SPRING_DAMPER:
-        k = p[0]
-        c = p[1]
-        moment = k * (qe[5] - qe[2] - p[2]) + c * (ve[5] - ve[2])
+    if ftype == F_ROTATIONAL_SPRING_DAMPER or ftype == F_DEADBAND_SPRING or ftype == F_ROTATIONAL_FRICTION:
+        # a moment on body i, its negative on body j, of x = theta_j - theta_i - free and s = w_j - w_i:
+        # k = dM/dx, c = dM/ds
+        if ftype == F_ROTATIONAL_SPRING_DAMPER:  # p = (k, c, free)
+            k = p[0]
+            c = p[1]
+            moment = k * (qe[5] - qe[2] - p[2]) + c * (ve[5] - ve[2])
+        elif ftype == F_DEADBAND_SPRING:  # p = (k, gap, free)
+            x = qe[5] - qe[2] - p[2]
+            k = p[0] if abs(x) > p[1] else 0.0
+            moment = p[0] * (x - p[1]) if x > p[1] else (p[0] * (x + p[1]) if x < -p[1] else 0.0)
+            c = 0.0
+        else:  # p = (F, slip speed): Coulomb, smoothed over the slip speed
+            th = math.tanh((ve[5] - ve[2]) / p[1])
+            moment = p[0] * th
+            k = 0.0
+            c = p[0] / p[1] * (1.0 - th * th)
         Q[2] = moment
         Q[5] = -moment
         dQdq[2, 2] = -k

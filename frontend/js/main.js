@@ -11,6 +11,7 @@ import { differenceRows } from "./results.js";
 import { renderDerived, renderDifferences } from "./tables.js";
 import { decodeSetup, encodeSetup, saveSetup, loadStoredSetup } from "./share.js";
 import { drawEngine } from "./engine.js";
+import { drawChain } from "./chain.js";
 import { drawBearingPlots, renderOrderTable } from "./balance.js";
 
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
@@ -48,6 +49,7 @@ function setSpec(spec, options) {
   form.fill(state);
   updateSectionSelects();
   drawEngine($("#engine-drawing"), state.spec);
+  drawChain($("#chain-drawing"), state.spec);
   scheduleValidate(0);
   persist();
 }
@@ -59,6 +61,7 @@ function changed(path = "") {
   form.fill(state);
   if (path.startsWith("cylinders")) updateSectionSelects();
   drawEngine($("#engine-drawing"), state.spec);
+  drawChain($("#chain-drawing"), state.spec);
   scheduleValidate();
   persist();
 }

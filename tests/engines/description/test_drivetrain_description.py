@@ -99,8 +99,9 @@ def test_rigid_shaft_carries_every_inertia():
 
 
 @pytest.mark.parametrize("name", DRIVETRAIN_PRESETS)
-def test_multibody_model_refuses_what_it_does_not_carry(name):
-    from engines.models import run_model
+def test_multibody_model_builds_every_drivetrain_element(name):
+    from engines.cranktrain_mbs.assembly import build_model
 
-    with pytest.raises(SpecError, match="not carried by the multibody model yet"):
-        run_model("mbs", preset(name))
+    spec = preset(name)
+    model = build_model(spec, spec.omega_rad_s)
+    assert model.chain.section_names and len(model.chain.element_bodies) == len(set(model.chain.element_bodies))
