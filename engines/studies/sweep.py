@@ -39,14 +39,10 @@ from __future__ import annotations
 import copy
 import functools
 import math
-import re
 import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
-from itertools import product
-
-import numpy as np
 
 from engines.core.cost import Cost
 from engines.core.results import ModelResult
@@ -55,142 +51,15 @@ from engines.description.cranktrain import Cranktrain, from_dict, to_dict
 from engines.description.errors import SpecError
 from engines.models import MODELS
 from engines.studies.executors import WorkerDied, check_executor, make_executor
+from engines.studies.grid import MAX_POINTS, check_path, grid_points, grid_size, set_path
+from engines.studies.metrics import METRICS, collect_metrics, number
 
-MAX_POINTS = 20000  # Most points one sweep runs.
 IN_FLIGHT_PER_WORKER = 2  # Points submitted ahead per worker (keeps cancellation and crash recovery cheap).
 WAIT_TICK_S = 0.5  # How often the loop wakes up to ask the progress callback while points run.
 EXECUTORS = ("auto", "process", "dask", "serial")  # Legal values of the option ``executor``.
-METRICS = (  # Built-in metrics; any other name is looked up among the model's scalars.
-    "cyclic_irregularity",
-    "free_force_amplitude",
-    "torque_amplitude",
-    "section_moment_amplitudes",
-    "differences",
-)
 ROW_STATUSES = ("succeeded", "failed", "cancelled")  # Status of one point.
 COST_SAMPLES = 16  # Points whose cost is estimated (evenly spread over the sweep, first and last included).
 ROW_CELL_BYTES = 100  # A cell of the rows table in memory (a dict entry and its Python object), measured ~90.
-_PATH_PART = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
-
-
-# ---------------------------------------------------------------------------------------------- values, paths
-
-
-def expand_values(path: str, values) -> list:
-    """The values of one parameter: a list, ``{"from", "to", "step"}`` or ``{"start", "stop", "num"}``."""
-    where = f"options.parameters.{path}"
-    if isinstance(values, list | tuple):
-        if not values:
-            raise SpecError(where, "must hold at least one value")
-        return list(values)
-    if isinstance(values, dict):
-        keys = set(values)
-        if keys == {"from", "to", "step"}:
-            lo, hi, step = (_finite(f"{where}.{k}", values[k]) for k in ("from", "to", "step"))
-            if step <= 0 or hi < lo:
-                raise SpecError(where, f"needs step > 0 and to >= from, got from={lo:g} to={hi:g} step={step:g}")
-            count = int(math.floor((hi - lo) / step * (1 + 1e-12) + 1e-9)) + 1
-            if count > MAX_POINTS:
-                raise SpecError(where, f"gives {count} values, more than {MAX_POINTS}")
-            return [_tidy(lo + k * step) for k in range(count)]
-        if keys == {"start", "stop", "num"}:
-            lo, hi = _finite(f"{where}.start", values["start"]), _finite(f"{where}.stop", values["stop"])
-            num = values["num"]
-            if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_POINTS:
-                raise SpecError(f"{where}.num", f"must be an integer in [1, {MAX_POINTS}], got {num!r}")
-            return [_tidy(float(v)) for v in np.linspace(lo, hi, num)]
-    raise SpecError(where, 'must be a list, {"from", "to", "step"} or {"start", "stop", "num"}')
-
-
-def _finite(where: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise SpecError(where, f"must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _tidy(value: float) -> float:
-    """Round away the last-bit noise of ``lo + k * step`` (0.30000000000000004 -> 0.3)."""
-    return float(f"{value:.12g}")
-
-
-def _split_path(path: str) -> list:
-    if not isinstance(path, str) or not path:
-        raise SpecError("options.parameters", f"a parameter path must be a non-empty string, got {path!r}")
-    keys: list = []
-    for part in path.split("."):
-        match = _PATH_PART.match(part)
-        if not match:
-            raise SpecError(f"options.parameters.{path}", "is not a JSON path like 'flywheel.inertia_kgm2'"
-                                                          " or 'cylinders[1].firing_deg'")
-        keys.append(match.group(1))
-        keys += [int(i) for i in re.findall(r"\[(\d+)\]", match.group(2))]
-    return keys
-
-
-def check_path(path: str) -> None:
-    """SpecError naming ``options.parameters.<path>`` unless ``path`` names a declared field of the description
-    (objects by name, lists of objects and per-section lists by ``[index]``); indices are checked against the
-    description itself when the points are made (:func:`set_path`)."""
-    where = f"options.parameters.{path}"
-    keys = _split_path(path)
-    cls, info = Cranktrain, None
-    for depth, key in enumerate(keys):
-        if isinstance(key, int):
-            if info is None or info.kind not in ("objects", "numbers") or isinstance(keys[depth - 1], int):
-                raise SpecError(where, f"[{key}]: only a list of objects or of numbers takes an index")
-            cls = info.cls if info.kind == "objects" else None
-            continue
-        if cls is None:
-            raise SpecError(where, f"'{key}': {keys[depth - 1]!r} has no fields")
-        declared = {f.name: i for f, i in fd.declared(cls)}
-        if key not in declared:
-            raise SpecError(where, f"'{key}' is not a field of {cls.__name__}; fields: {', '.join(declared)}")
-        info = declared[key]
-        cls = info.cls if info.kind == "object" else None
-        if info.kind == "objects" and depth + 1 < len(keys) and not isinstance(keys[depth + 1], int):
-            raise SpecError(where, f"'{key}' is a list: name one item, e.g. {key}[0]")
-
-
-def grid_size(parameters) -> int:
-    """Points of the full grid of ``{path: values}`` (every path and its values checked, nothing expanded)."""
-    if not isinstance(parameters, dict) or not parameters:
-        raise SpecError("options.parameters", "must be an object {path: values} with at least one path")
-    for path in parameters:
-        _split_path(path)
-        check_path(path)
-    return math.prod(len(expand_values(p, v)) for p, v in parameters.items())
-
-
-def set_path(data: dict, path: str, value) -> None:
-    """Set ``path`` (``a.b[1].c``) in the JSON form ``data``; SpecError when the path does not exist.
-
-    A missing last key of an object is created (optional fields such as ``flywheel.stiffness_nm_per_rad``
-    or ``load.moment_nm`` are left out of the JSON form when unset)."""
-    keys = _split_path(path)
-    node = data
-    for depth, key in enumerate(keys):
-        last = depth == len(keys) - 1
-        if isinstance(key, int):
-            if not isinstance(node, list) or key >= len(node):
-                raise SpecError(f"options.parameters.{path}", f"index [{key}] does not exist in the description")
-        elif not isinstance(node, dict) or (key not in node and not last):
-            raise SpecError(f"options.parameters.{path}", f"'{key}' does not exist in the description")
-        if last:
-            node[key] = value
-        else:
-            node = node[key]
-
-
-def grid_points(parameters: dict) -> list[dict]:
-    """The full grid of ``{path: values}`` as a list of ``{path: value}``, the first path varying slowest."""
-    if not isinstance(parameters, dict) or not parameters:
-        raise SpecError("options.parameters", "must be an object {path: values} with at least one path")
-    paths = list(parameters)
-    axes = [expand_values(p, parameters[p]) for p in paths]
-    count = math.prod(len(a) for a in axes)
-    if count > MAX_POINTS:
-        raise SpecError("options.parameters", f"the grid has {count} points, more than {MAX_POINTS}")
-    return [dict(zip(paths, combo, strict=True)) for combo in product(*axes)]
 
 
 # ---------------------------------------------------------------------------------------------- options
@@ -282,82 +151,6 @@ class SweepOptions:
         return grid_points(self.parameters)
 
 
-# ---------------------------------------------------------------------------------------------- metrics
-
-
-def _number(value):
-    """A JSON-safe number: floats that are not finite become None."""
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, bool) or value is None:
-        return value
-    if isinstance(value, int | float):
-        return float(value) if math.isfinite(value) else None
-    return value
-
-
-def _lookup(scalars: dict, name: str, model: str):
-    """A scalar by name; a dotted name reaches into nested scalars; compare falls back to its MBS scalars."""
-    node = scalars
-    for part in name.split("."):
-        if not isinstance(node, dict) or part not in node:
-            node = None
-            break
-        node = node[part]
-    if node is None and model == "compare" and isinstance(scalars.get("mbs"), dict):
-        return _lookup(scalars["mbs"], name, "")
-    return node
-
-
-def _columns(name: str, value) -> dict:
-    if isinstance(value, list | tuple):
-        if all(isinstance(v, int | float | np.generic) for v in value):
-            return {f"{name}_{k}": _number(v) for k, v in enumerate(value, start=1)}
-        return {}
-    if isinstance(value, int | float | np.generic) or value is None:
-        return {name: _number(value)}
-    return {}
-
-
-def collect_metrics(result: dict, metrics) -> tuple[dict, list[str]]:
-    """Metric columns of one result (its JSON form), and the names that the result does not have."""
-    scalars, model = result.get("scalars", {}), result.get("model", "")
-    out, missing = {}, []
-
-    def get(name):
-        value = _lookup(scalars, name, model)
-        if value is None:
-            missing.append(name)
-        return value
-
-    for name in metrics:
-        if name == "free_force_amplitude":
-            for direction in ("vertical", "horizontal"):
-                key = f"free_force_{direction}_amplitude_n"
-                out[key] = _number(_lookup(scalars, key, model))
-            if out["free_force_vertical_amplitude_n"] is None:
-                missing.append(name)
-        elif name == "torque_amplitude":
-            top, bottom = _lookup(scalars, "torque_max_nm", model), _lookup(scalars, "torque_min_nm", model)
-            out["torque_amplitude_nm"] = _number(0.5 * (top - bottom)) if top is not None else None
-            if top is None:
-                missing.append(name)
-        elif name == "section_moment_amplitudes":
-            value = get("section_moment_amplitude_nm")
-            out.update(_columns("section_moment_amplitude_nm", value if value is not None else []))
-        elif name == "differences":
-            for item in scalars.get("differences", []):
-                out[f"{item['quantity']}_relative_difference"] = _number(item.get("relative_difference"))
-                out[f"{item['quantity']}_mbs_amplitude"] = _number(item.get("mbs_amplitude"))
-        else:
-            value = get(name)
-            columns = _columns(name, value)
-            if value is not None and not columns:
-                missing.append(name)
-            out.update(columns or {name: None})
-    return out, missing
-
-
 # ---------------------------------------------------------------------------------------------- one point
 
 
@@ -435,8 +228,8 @@ def _rows(points: list[_Point], paths: list[str]) -> tuple[list[dict], list[str]
     rows = []
     for p in points:
         outcome = p.outcome or {"status": "cancelled", "message": "cancelled before it ran", "metrics": {}}
-        row = {"point": p.index, **{path: _number(p.values.get(path)) for path in paths}}
-        row.update({name: _number(outcome["metrics"].get(name)) for name in metric_names})
+        row = {"point": p.index, **{path: number(p.values.get(path)) for path in paths}}
+        row.update({name: number(outcome["metrics"].get(name)) for name in metric_names})
         row.update({"status": outcome["status"], "message": outcome["message"],
                     "wall_s": round(float(outcome.get("wall_s", 0.0)), 6)})
         rows.append(row)

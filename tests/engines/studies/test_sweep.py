@@ -12,7 +12,8 @@ from engines.description.cranktrain import to_dict
 from engines.description.errors import SpecError
 from engines.models import run_model
 from engines.presets import preset
-from engines.studies.sweep import SweepOptions, expand_values, grid_points, run_point, run_sweep, set_path
+from engines.studies.grid import expand_values, grid_points, set_path
+from engines.studies.sweep import SweepOptions, run_point, run_sweep
 
 INERTIAS = [0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 2.0]  # kg m^2, eight flywheels
 SPEEDS = [2000.0, 4000.0]  # rpm
