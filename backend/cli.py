@@ -114,7 +114,8 @@ def print_warnings(result: dict) -> None:
 
 
 def cmd_study(args) -> int:
-    from engines.studies.thesis import run_thesis_study, write_outputs
+    from backend.study_files import write_outputs
+    from engines.studies.thesis import run_thesis_study
 
     if args.name != "thesis":
         raise SpecError("NAME", f"unknown study {args.name!r}; known: thesis")
