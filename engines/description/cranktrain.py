@@ -36,7 +36,7 @@ from engines.description.drivetrain import (
     check_scaled_gas,
 )
 from engines.description.errors import SpecError
-from engines.description.layout import BalanceShaft, Balancing, Counterweight, Throw  # noqa: F401 (re-exported)
+from engines.description.layout import BalanceShaft, Balancing, Counterweight, Mount, Throw  # noqa: F401 (re-exported)
 
 FIRING_TOLERANCE_DEG = 1e-6  # Allowed mismatch of firing_deg and tdc_deg modulo 360.
 MIN_TABLE_POINTS = 8  # Fewest samples of a gas-pressure table.
@@ -325,6 +325,8 @@ class Cranktrain:
     throws: tuple[Throw, ...] = fd.nested_list(Throw, default=(), max_length=MAX_CYLINDERS, label="Crank throws",
                                                help="optional; without them every cylinder has its own throw")
     balancing: Balancing = fd.nested(Balancing, label="Balancing")
+    mounts: tuple[Mount, ...] = fd.nested_list(Mount, default=(), max_length=layout.MAX_MOUNTS, label="Engine mounts",
+                                               help="optional; their forces in the kinetostatic result")
 
     def __post_init__(self):
         fd.validate(self)
@@ -332,6 +334,7 @@ class Cranktrain:
             raise SpecError("cylinders", f"must hold 1 to {MAX_CYLINDERS} cylinders, got {len(self.cylinders)}")
         _set(self, "cylinders", layout.resolve_cylinders(self.cylinders, self.throws))
         layout.check_balancing(self.balancing, self.n_cranks)
+        layout.check_mounts(self.mounts)
         for i, cyl in enumerate(self.cylinders):
             if self.cycle == "two_stroke" and cyl.firing_deg > 360:
                 raise SpecError(f"cylinders[{i}].firing_deg",

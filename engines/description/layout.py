@@ -20,6 +20,10 @@ Angles follow the description's frame: measured from the vertical (the axis of a
   ``bank_deg[0] + phase_deg + speed_ratio * phi`` from the vertical at shaft angle phi (phase_deg
   measured from cylinder 1's axis), at ``axial_position_m`` along and ``lateral_position_m``
   beside the crank axis (positive x, the side the pins move to just after the vertical).
+- ``mounts[i]``: an engine mount, a point support of the rigid block at ``axial_position_m`` (along
+  the shaft, the cylinders' origin), ``lateral_position_m`` (x) and ``vertical_position_m`` (y, up)
+  from the crank axis. Given, at least three, not all on one line and not all at one axial position
+  (else the five equilibrium equations of :mod:`engines.kinetostatic.mounts` cannot all be met).
 """
 
 from __future__ import annotations
@@ -34,6 +38,9 @@ TDC_TOLERANCE_DEG = 1e-6  # Allowed mismatch of a given tdc_deg and the one its 
 MAX_BALANCE_SHAFTS = 8  # Most balance shafts (or unbalance planes of shafts) a description holds.
 MAX_COUNTERWEIGHTS = 4 * MAX_CYLINDERS  # Most counterweights.
 MAX_SPEED_RATIO = 4  # Largest |speed_ratio| of a balance shaft.
+MIN_MOUNTS = 3  # Fewest mounts that can carry the free forces, free moments and the roll moment.
+MAX_MOUNTS = 16  # Most engine mounts.
+MOUNT_LINE_TOLERANCE = 1e-9  # Spread off a line (or along the axis), relative to the mounts' size.
 
 
 @dataclass(frozen=True)
@@ -101,6 +108,52 @@ class Balancing:
     @property
     def empty(self) -> bool:
         return not self.counterweights and not self.balance_shafts
+
+
+@dataclass(frozen=True, kw_only=True)
+class Mount:
+    """An engine mount: a point support of the block carrying vertical and lateral forces."""
+
+    name: str = fd.text("", max_length=60, label="Name", help="blank: mount 1, mount 2, ...")
+    axial_position_m: float = fd.number(lo=-10, hi=10, unit="m", display="mm", label="Axial position",
+                                        help="along the crankshaft, from the cylinders' origin")
+    lateral_position_m: float = fd.number(lo=-10, hi=10, unit="m", display="mm", label="Lateral position",
+                                          help="beside the crank axis (positive: where the pins move after the top)")
+    vertical_position_m: float = fd.number(0.0, lo=-10, hi=10, unit="m", display="mm", label="Vertical position",
+                                           help="above the crank axis")
+
+    def __post_init__(self):
+        fd.validate(self)
+
+
+def check_mounts(mounts: tuple[Mount, ...]) -> None:
+    """SpecError naming ``mounts`` unless the mounts (when given) can carry every load of the rigid block:
+    at least MIN_MOUNTS, not all at one axial position (pitch and yaw), not all on one line (roll about it)."""
+    if not mounts:
+        return
+    if len(mounts) < MIN_MOUNTS:
+        raise SpecError("mounts", f"needs at least {MIN_MOUNTS} mounts not all on one line when given"
+                                  f" (two point supports cannot carry a moment about the line through them),"
+                                  f" got {len(mounts)}")
+    points = [(m.lateral_position_m, m.vertical_position_m, m.axial_position_m) for m in mounts]
+    size = max(max(abs(c) for p in points for c in p), 1e-3)
+    axial = [p[2] for p in points]
+    if max(axial) - min(axial) <= MOUNT_LINE_TOLERANCE * size:
+        raise SpecError("mounts", f"must not all sit at one axial position (all at {axial[0]:g} m): mounts in one"
+                                  " transverse plane cannot carry the pitch and yaw free moments")
+    base = points[0]
+    far = max(points, key=lambda p: sum((a - b) ** 2 for a, b in zip(p, base, strict=True)))
+    d = [a - b for a, b in zip(far, base, strict=True)]
+    length = sum(c * c for c in d) ** 0.5
+    off_line = 0.0
+    for p in points:
+        v = [a - b for a, b in zip(p, base, strict=True)]
+        cross = (v[1] * d[2] - v[2] * d[1], v[2] * d[0] - v[0] * d[2], v[0] * d[1] - v[1] * d[0])
+        off_line = max(off_line, sum(c * c for c in cross) ** 0.5 / length)
+    if off_line <= MOUNT_LINE_TOLERANCE * size:
+        raise SpecError("mounts", "must not all lie on one line: point supports on one line cannot carry the"
+                                  " moment about it (the roll moment of the torque reaction, for mounts along the"
+                                  " shaft)")
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,8 @@ Every cylinder's piston kinematics, gas and mass forces and crank moments on a u
 over one working cycle (720 deg four-stroke, 360 deg two-stroke); the totals: free forces,
 engine torque, free moments and the free forces per crankshaft order, with the counterweights and
 balance shafts (:mod:`engines.kinetostatic.balancing`); big-end, small-end and main-bearing loads
-(:mod:`engines.kinetostatic.bearings`).
+(:mod:`engines.kinetostatic.bearings`); with ``mounts`` given, the block's reactions at them
+(:mod:`engines.kinetostatic.mounts`).
 """
 
 from dataclasses import dataclass
@@ -23,6 +24,7 @@ from engines.gas.pressure import gas_force_n
 from engines.kinetostatic.balancing import order_scalars, with_balancing
 from engines.kinetostatic.bearings import bearing_loads, bearing_scalars, bearing_series
 from engines.kinetostatic.forces import cylinder_forces, total_series
+from engines.kinetostatic.mounts import mount_results
 
 
 @dataclass(frozen=True)
@@ -60,6 +62,8 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
     loads = bearing_loads(spec, forces, shaft_deg, omega)
     load_series, load_cylinders = bearing_series(loads)
     series.update(load_series)
+    mount_series, mount_scalars = mount_results(spec, forces, series)  # empty without mounts
+    series.update(mount_series)
     spectra = totals_spectra(series)  # one transform for the order amplitudes and the per-order tables
     scalars = {
         "speed_rpm": spec.speed_rpm,
@@ -72,6 +76,7 @@ def run_kinetostatic(spec: Cranktrain, options: KinetostaticOptions | None = Non
         **free_force_scalars(series, spec.cycle_deg, spectra),
         **order_scalars(series, unbalanced, spec.cycle_deg, spectra),
         **bearing_scalars(loads),
+        **mount_scalars,
     }
     return ModelResult(
         model="kinetostatic",
@@ -98,6 +103,6 @@ KINETOSTATIC_SERIES = (9, 20)  # Reported curves: this many, plus this many per 
 def estimate_cost(spec: Cranktrain, options: KinetostaticOptions) -> Cost:
     """No time steps; the reported curves over the grid, and about twice their bytes while they are built."""
     points = round(spec.cycle_deg / options.step_deg)
-    values = points * (KINETOSTATIC_SERIES[0] + KINETOSTATIC_SERIES[1] * spec.n_cylinders)
+    values = points * (KINETOSTATIC_SERIES[0] + KINETOSTATIC_SERIES[1] * spec.n_cylinders + 2 * len(spec.mounts) + 1)
     return Cost(bytes=2.0 * FLOAT_BYTES * values, values=values, note=f"{points} angles x {spec.n_cylinders} cylinders",
                 bytes_options=("options.step_deg",))

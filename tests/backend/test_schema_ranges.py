@@ -90,6 +90,9 @@ def base_for(spec: dict, path: str, root: dict) -> dict:
     if path.startswith("balancing."):
         base["balancing"] = {"counterweights": [{"throw": 0, "mass_radius_kgm": 0.01}],
                              "balance_shafts": [{"speed_ratio": 1, "unbalance_kgm": 0.01}]}
+    if path.startswith("mounts"):  # engine mounts (issue 15): three, not on one line
+        base["mounts"] = [{"axial_position_m": 0.0, "lateral_position_m": x} for x in (-0.2, 0.2)] + [
+            {"axial_position_m": 0.3, "lateral_position_m": 0.0}]
     if path.startswith("load."):
         base["load"] = {"kind": "constant", "moment_nm": 10.0} if path == "load.moment_nm" else {
             "kind": "damping", "coefficient_nms_per_rad": 0.01}
