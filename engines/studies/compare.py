@@ -7,7 +7,8 @@ Result 1: 16.08 / 183.84 = 8.75 %; Numerical Result 4's amplitude 6522.44 N is m
 the appendix: the MBS and the reference value at the angle of the largest difference, the difference, the
 MBS amplitude and the relative difference; plus the angle. References: the kinetostatic model for the angular velocity,
 the free forces and the torque; the equivalent torsional model in the frequency domain for the
-section moments (the kinetostatic model has no shaft torsion).
+section moments (the kinetostatic model has no shaft torsion). Per crankshaft order 0.5 ... 12, the MBS and
+kinetostatic free-force and free-moment amplitudes (``order_comparison``, :mod:`engines.studies.orders`).
 """
 
 from dataclasses import dataclass, replace
@@ -24,6 +25,7 @@ from engines.description import fields as fd
 from engines.description.cranktrain import Cranktrain
 from engines.kinetostatic.model import KinetostaticOptions, run_kinetostatic
 from engines.rigid_shaft.analytic import AnalyticOptions, run_analytic
+from engines.studies.orders import order_comparison
 from engines.torsion.response import FrequencyOptions, run_frequency
 
 COMPARED = (  # (quantity, reference model) pairs of the Table-14 metric
@@ -123,6 +125,8 @@ def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progres
             differences.append({"quantity": quantity, "reference": reference,
                                 **largest_difference(np.asarray(mbs), np.asarray(ref), grid)})
     scalars = {"differences": differences, **{name: result.scalars for name, result in results.items()}}
+    if "kinetostatic" in results:
+        scalars["order_comparison"] = order_comparison(results["mbs"], results["kinetostatic"])
     series = {"shaft_deg": grid, "models": curves}
     report(1.0, "done")
     return ModelResult(model="compare", spec=spec, scalars=scalars, series=series, warnings=warnings)
