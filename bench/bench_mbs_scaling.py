@@ -1,11 +1,18 @@
-"""Cost per step of the cranktrain MBS over the engine size: dense against bordered band LU (issue 19).
+"""Cost per step of the cranktrain MBS over the engine size (issue 19): today's evaluation against the lean one.
 
 Run: ``.venv/bin/python -m bench.bench_mbs_scaling``. Inline engines of 1, 2, 4, 6, 8, 12 and 16
 cylinders with the thesis geometry and masses of thesis-4cyl-gas (one throw per cylinder, even firing
 intervals, 400 kNm/rad sections, gas force, mean-gas load), 400 steps/rev, 2 revolutions from the
-rigid-shaft start, compiled path, default Newton tolerance. Both layouts of the same model run in the
-same process, interleaved, best of REPEATS; ``auto`` is the layout ``structure.choose_layout`` picks.
-The growth exponent is the least-squares slope of log(cost) over log(cylinders) from 4 to 16.
+rigid-shaft start, compiled path, default Newton tolerance. Configurations, all in the same process,
+interleaved, best of REPEATS:
+
+- ``full dense``: today's algorithm, every Newton iteration evaluating the elements' derivative blocks
+  (``simulate(lean_residual=False)``), dense LU;
+- ``dense``, ``banded``: residual-only iterations without the derivative blocks (the default), each layout;
+- ``auto``: the layout ``structure.choose_layout`` picks (one of the two columns before it).
+
+Every configuration takes the same Newton iterations and factorizations (asserted). The growth exponent is
+the least-squares slope of log(cost) over log(cylinders) from 4 to 16.
 """
 
 from __future__ import annotations
@@ -30,7 +37,7 @@ CYLINDERS = (1, 2, 4, 6, 8, 12, 16)
 STEPS_PER_REV = 400
 REVOLUTIONS = 2
 REPEATS = 3  # best of
-LAYOUTS = ("dense", "banded")
+CONFIGS = {"full dense": ("dense", False), "dense": ("dense", True), "banded": ("banded", True)}
 
 
 def inline_engine(n):
@@ -43,9 +50,9 @@ def inline_engine(n):
     return base.with_changes(name=f"inline {n}", cylinders=tuple(cylinders), crankshaft=Crankshaft())
 
 
-def timed(assembly, t_end, step):
+def timed(assembly, t_end, step, lean):
     t0 = time.perf_counter()
-    res = simulate(assembly, t_end, step, path="compiled")
+    res = simulate(assembly, t_end, step, path="compiled", lean_residual=lean)
     elapsed = time.perf_counter() - t0
     assert res.status == "success", res.message
     return elapsed, res
@@ -59,37 +66,41 @@ def main():
     if not numba_available():
         print("numba not available (or CRANKSIM_NUMBA=0): the compiled path is what this bench measures; skipped")
         return
-    us = {layout: {} for layout in LAYOUTS}
-    print(f"{'cyl':>4} {'N':>4} {'dense us/step':>14} {'banded us/step':>15} {'speed-up':>9}  auto  layout")
+    us = {name: {} for name in (*CONFIGS, "auto")}
+    print(f"{'cyl':>4} {'N':>4} {'full dense':>11} {'dense':>7} {'banded':>7} {'auto':>7}  us/step;"
+          f" full dense / auto, auto layout")
     for n in CYLINDERS:
         spec = inline_engine(n)
         system = build_model(spec, spec.omega_rad_s, MbsOptions()).system
         step = 60.0 / spec.speed_rpm / STEPS_PER_REV
         steps = REVOLUTIONS * STEPS_PER_REV
-        assemblies = {layout: system.assemble(structure=layout) for layout in LAYOUTS}
-        for asm in assemblies.values():
-            simulate(asm, 5 * step, step, path="compiled")  # compile / load the numba cache
-        best = {layout: math.inf for layout in LAYOUTS}
+        assemblies = {name: system.assemble(structure=layout) for name, (layout, _) in CONFIGS.items()}
+        for name, asm in assemblies.items():
+            simulate(asm, 5 * step, step, path="compiled", lean_residual=CONFIGS[name][1])  # compile / load
+        best = {name: math.inf for name in CONFIGS}
         runs = {}
         for _ in range(REPEATS):
-            for layout, asm in assemblies.items():
-                elapsed, runs[layout] = timed(asm, steps * step, step)
-                best[layout] = min(best[layout], elapsed)
-        assert runs["dense"].stats == runs["banded"].stats
-        for layout in LAYOUTS:
-            us[layout][n] = best[layout] / steps * 1e6
+            for name, asm in assemblies.items():
+                elapsed, runs[name] = timed(asm, steps * step, step, CONFIGS[name][1])
+                best[name] = min(best[name], elapsed)
+        assert runs["full dense"].stats == runs["dense"].stats == runs["banded"].stats
+        for name in CONFIGS:
+            us[name][n] = best[name] / steps * 1e6
         auto = system.assemble().layout.kind
+        us["auto"][n] = us[auto][n]
         band = assemblies["banded"].layout
-        print(f"{n:4d} {band.size:4d} {us['dense'][n]:14.1f} {us['banded'][n]:15.1f}"
-              f" {us['dense'][n] / us['banded'][n]:8.2f}x  {auto:6s} band {band.nb} (kl {band.kl}, ku {band.ku})"
-              f" + border {band.k}, {runs['banded'].stats.newton_iterations / steps:.2f} Newton it/step")
+        print(f"{n:4d} {band.size:4d} {us['full dense'][n]:11.1f} {us['dense'][n]:7.1f} {us['banded'][n]:7.1f}"
+              f" {us['auto'][n]:7.1f}  {us['full dense'][n] / us['auto'][n]:5.2f}x {auto:6s}"
+              f" band {band.nb} (kl {band.kl}, ku {band.ku}) + border {band.k},"
+              f" {runs['banded'].stats.newton_iterations / steps:.2f} Newton it/step")
     large = [n for n in CYLINDERS if n >= 4]
-    for layout in LAYOUTS:
-        cost = us[layout]
-        print(f"{layout:6s}: growth exponent 4-16 cylinders {exponent(large, [cost[n] for n in large]):.2f}"
+    for name in us:
+        cost = us[name]
+        print(f"{name:10s}: growth exponent 4-16 cylinders {exponent(large, [cost[n] for n in large]):.2f}"
               f" (target <= 1.1), 12 / 4 cylinders {cost[12] / cost[4]:.2f}x (target <= 3.5),"
               f" 16 / 4 {cost[16] / cost[4]:.2f}x")
-    print(f"4 cylinders: banded {us['dense'][4] / us['banded'][4]:.2f}x faster than dense (target >= 1.3)")
+    print(f"4 cylinders: auto {us['full dense'][4] / us['auto'][4]:.2f}x faster than today's full dense"
+          f" evaluation (target >= 1.3)")
 
 
 if __name__ == "__main__":

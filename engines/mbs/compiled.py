@@ -10,19 +10,19 @@ of ``integrator.recover``. Limits: fixed step, no Python user functions, no velo
 (``integrator.choose_path`` falls back to the numpy path and says so). ``advance_batch`` runs many
 variants of one model in parallel threads (``numba.prange``), ``run_batch`` drives it.
 
-Importing this module imports numba: only ``integrator.compiled_module`` does, once it has chosen
-the compiled path (the numpy path never needs numba).
+The residual and iteration matrix of a Newton iteration are ``evaluation._evaluate`` (lean residual-only
+iterations unless ``lean=False``). Importing this module imports numba (and ``evaluation``): only
+``integrator.compiled_module`` does, once it has chosen the compiled path (the numpy path never needs numba).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
-from numba.extending import register_jitable
 
-from . import banded
 from .banded import add_entry, bordered_factor, bordered_solve, clear, set_dense
-from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, LAW_FOURIER, PATH_COMPILED
+from .constants import CODE_NEWTON_FAILED, CODE_NOT_FINITE, CODE_SINGULAR, CODE_SUCCESS, PATH_COMPILED
+from .evaluation import _evaluate, new_work
 from .generalized_alpha import (
     DIVERGENCE_RATE,
     NEWTON_MAXITER,
@@ -31,87 +31,12 @@ from .generalized_alpha import (
     fixed_steps,
     starting_acceleration,
 )
-from .kernels import constraint_kernel, force_kernel, fourier_law
+from .kernels import constraint_kernel
 from .results import SolverStatistics, compiled_result, failed_at_start
 
 PROGRESS_CHUNK = 2000  # Most steps between progress callbacks ...
 PROGRESS_CALLS = 50  # ... which come at least this often per run (chunks of >= MIN_CHUNK steps).
 MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
-
-for _kernel in (constraint_kernel, force_kernel, fourier_law, banded.dense_factor, banded.dense_solve,
-                banded.band_factor, banded.band_solve, clear, add_entry, bordered_factor, bordered_solve,
-                set_dense):  # element equations and LU kernels, compiled inline
-    register_jitable(_kernel)
-
-
-@njit(cache=True)
-def _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-              q, v, qdd, lam, t, bp, gp, res, mat, build, work):
-    """Residual ``[M qdd + G^T lam - f; g / bp]`` and, if ``build``, the iteration matrix into the
-    storage ``mat = (AB, C, D, E, pos, lay)`` of ``banded``."""
-    n = mass.shape[0]
-    qpad, vpad, qe, ve, ge, Ge, He, gte, Qe, Kq, Kv, U = work
-    for k in range(n):
-        qpad[k] = q[k]
-        vpad[k] = v[k]
-        res[k] = mass[k] * qdd[k] - grav[k]
-    qpad[n] = 0.0
-    vpad[n] = 0.0
-    AB, C, D, E, pos, lay = mat
-    if build:
-        clear(AB, C, D, E, lay)
-        for k in range(n):
-            add_entry(AB, C, D, E, pos, lay, k, k, mass[k])
-    for e in range(c_type.shape[0]):
-        neq = c_neq[e]
-        row = c_row[e]
-        for a in range(6):
-            qe[a] = qpad[c_idx[e, a]]
-        ge[:] = 0.0
-        Ge[:, :] = 0.0
-        He[:, :, :] = 0.0
-        gte[:] = 0.0
-        constraint_kernel(c_type[e], c_par[e], qe, t, ge, Ge, He, gte)
-        for k in range(neq):
-            res[n + row + k] = ge[k] / bp
-            lk = lam[row + k]
-            for a in range(6):
-                ia = c_idx[e, a]
-                if ia < n:
-                    res[ia] += Ge[k, a] * lk
-                    if build:
-                        add_entry(AB, C, D, E, pos, lay, n + row + k, ia, Ge[k, a])
-                        add_entry(AB, C, D, E, pos, lay, ia, n + row + k, Ge[k, a])
-                        for b in range(6):
-                            ib = c_idx[e, b]
-                            if ib < n:
-                                add_entry(AB, C, D, E, pos, lay, ia, ib, bp * lk * He[k, a, b])
-    for e in range(f_type.shape[0]):
-        for a in range(6):
-            qe[a] = qpad[f_idx[e, a]]
-            ve[a] = vpad[f_idx[e, a]]
-        Qe[:] = 0.0
-        Kq[:, :] = 0.0
-        Kv[:, :] = 0.0
-        U[:] = 0.0
-        ext = 0.0
-        slope = 0.0
-        ref = f_lidx[e, 0]
-        if f_law[e] == LAW_FOURIER:
-            ext, slope = fourier_law(f_ldata, f_lidx[e, 1], f_lidx[e, 2], qpad[ref])
-        force_kernel(f_type[e], f_law[e], f_par[e], qe, ve, t, ext, Qe, Kq, Kv, U)
-        for a in range(6):
-            ia = f_idx[e, a]
-            if ia < n:
-                res[ia] -= Qe[a]
-                if build:
-                    for b in range(6):
-                        ib = f_idx[e, b]
-                        if ib < n:
-                            add_entry(AB, C, D, E, pos, lay, ia, ib, -(bp * Kq[a, b] + gp * Kv[a, b]))
-                    if ref < n:
-                        add_entry(AB, C, D, E, pos, lay, ia, ref, -bp * U[a] * slope)
-
 
 @njit(cache=True)
 def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
@@ -119,9 +44,10 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             piv, out_q, out_v, out_qdd, out_lam, stats):
     """Advance ``nsteps`` fixed steps in place; return ``(code, steps_done, rows_written)``.
 
-    coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol); flags = (have_prev, lu_valid,
-    refresh); stats += (newton iterations, factorizations, steps). The outputs get the state
-    after every ``store_every``-th step and after the last one, rows written from 0 on.
+    coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol, lean): ``lean`` 1 evaluates the residual-only
+    iterations without the derivative blocks (``evaluation._evaluate``), 0 in full as before;
+    flags = (have_prev, lu_valid, refresh); stats += (newton iterations, factorizations, steps). The outputs
+    get the state after every ``store_every``-th step and after the last one, rows written from 0 on.
     ``AB, C, D, E, pos, lay, piv``: the iteration matrix in its layout (``banded``); a singular band
     block switches ``pos, lay`` to dense for the rest of the run.
     """
@@ -130,11 +56,11 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
     mat = (AB, C, D, E, pos, lay)
     sol = np.zeros(N)
     am, af, beta, gamma, h, atol, rtol = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
+    full = coef[7] == 0.0
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
     gp = h * gamma * (1.0 - af) / (1.0 - am)
     ap = (1.0 - af) / (1.0 - am)
-    work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
-            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6))
+    work = new_work(n, c_par.shape[1], f_par.shape[1])
     res = np.zeros(N)
     q1 = np.zeros(n)
     v1 = np.zeros(n)
@@ -159,14 +85,14 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             fresh = False
             if not flags[1] or flags[2]:
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, True, work)
                 stats[1] += 1
                 flags[2] = 0
                 ok = bordered_factor(AB, C, D, E, lay, piv, sol)
                 if not ok and lay[0] > 0:
                     set_dense(pos, lay)
                     _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                              f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, work)
+                              f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, True, work)
                     ok = bordered_factor(AB, C, D, E, lay, piv, sol)
                 if not ok:
                     flags[1] = 0
@@ -179,7 +105,7 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             finite = True
             for _ in range(NEWTON_MAXITER):
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, False, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, False, full, work)
                 for k in range(N):
                     if not np.isfinite(res[k]):
                         finite = False
@@ -276,7 +202,7 @@ def _reactions(c_type, c_idx, c_row, c_neq, c_par, q, lam, out):
             for a in range(6):
                 qe[a] = qpad[c_idx[e, a]]
             Ge[:, :] = 0.0
-            constraint_kernel(c_type[e], c_par[e], qe, 0.0, ge, Ge, He, gte)
+            constraint_kernel(c_type[e], c_par[e], qe, 0.0, ge, Ge, He, gte, False)
             for a in range(6):
                 acc = 0.0
                 for k in range(c_neq[e]):
@@ -293,8 +219,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
     N = n + out_lam.shape[1]
     mat = (AB, C, D, E, pos, lay)
     sol = np.zeros(N)
-    work = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros((3, 6)),
-            np.zeros((3, 6, 6)), np.zeros(3), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6))
+    work = new_work(n, c_par.shape[1], f_par.shape[1])
     qpad, vpad, qe, ve, ge, Ge, He, gte = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
     piv = np.zeros(N, dtype=np.int64)
     rhs = np.zeros(N)
@@ -318,7 +243,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
                 Ge[:, :] = 0.0
                 He[:, :, :] = 0.0
                 gte[:] = 0.0
-                constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
+                constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte, True)
                 for k in range(c_neq[e]):
                     r = n + c_row[e] + k
                     rhs[r] = -gte[k]
@@ -344,7 +269,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
         vpad[n] = 0.0
         # forces at the projected velocities: _evaluate with qdd = lam = 0 leaves res[:n] = -f
         _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, mat, False, work)
+                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, mat, False, False, work)
         for k in range(n):
             rhs[k] = -res[k]
         for e in range(c_type.shape[0]):
@@ -352,7 +277,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
                 qe[a] = qpad[c_idx[e, a]]
                 ve[a] = vpad[c_idx[e, a]]
             He[:, :, :] = 0.0
-            constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte)
+            constraint_kernel(c_type[e], c_par[e], qe, t[s], ge, Ge, He, gte, True)
             for k in range(c_neq[e]):
                 conv = 0.0
                 for a in range(6):
@@ -403,14 +328,14 @@ def new_workspace(assembly, state, a0, layout=None):
             *layout.storage(), layout.pos.copy(), layout.lay(), np.zeros(layout.size, dtype=np.int64)]
 
 
-def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note):
+def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note, lean=True):
     """Fixed-step run on the compiled path; returns a ``SimulationResult`` (see ``integrator``)."""
     nsteps, h = fixed_steps(t0, t_end, step)
     am, af, beta, gamma = chung_hulbert(rho_inf)
     q, v, qdd, lam = state0
     a0 = starting_acceleration(assembly, t0, q, v, qdd, (am - af) * h)
     ws = new_workspace(assembly, state0, a0)
-    coef = np.array([am, af, beta, gamma, h, atol, rtol])
+    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean)])
     n, m = assembly.n, assembly.m
     chunk = nsteps if progress is None else min(PROGRESS_CHUNK, max(MIN_CHUNK, -(-nsteps // PROGRESS_CALLS)))
     chunk -= chunk % store_every if chunk > store_every else 0  # chunk borders on stored steps
@@ -449,7 +374,7 @@ def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_e
     return compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at, compiled_reactions)
 
 
-def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, rtol, store_every):
+def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, rtol, store_every, lean=True):
     """``advance_batch`` over V assemblies of one topology (``batch.simulate_batch`` checked them).
 
     ``states[k]`` is the consistent initial state of variant k (ignored for the indices in ``failed``,
@@ -477,7 +402,7 @@ def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, r
     codes = np.zeros(V, dtype=np.int64)
     done = np.zeros(V, dtype=np.int64)
     written = np.zeros(V, dtype=np.int64)
-    coef = np.array([am, af, beta, gamma, h, atol, rtol])
+    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean)])
     advance_batch(mass, grav, ref.c_type, ref.c_idx, ref.c_row, ref.c_neq, c_par, ref.f_type, ref.f_law,
                   ref.f_idx, f_par, ref.f_lidx, f_ldata, coef, t_start, nsteps, store_every, *stack, out_q,
                   out_v, out_a, out_lam, stats, codes, done, written)

@@ -180,11 +180,15 @@ class GeneralizedAlphaStepper:
     project_velocities : bool
         After convergence, project v onto ``G v + g_t = 0`` in the metric of the iteration
         matrix (one back-substitution with the factorization at hand, see the module docstring).
+    lean_residual : bool
+        Newton iterations evaluate the residual without the derivative blocks that only the
+        iteration matrix needs (the same residual; False: in full, as before).
     """
 
     def __init__(self, assembly, t0, state, rho_inf, atol, rtol, reuse_jacobian=True, h0=None,
-                 project_velocities=False):
+                 project_velocities=False, lean_residual=True):
         self.assembly = assembly
+        self.full = not lean_residual
         self.project = project_velocities
         self.t = float(t0)
         self.q, self.v, self.qdd, self.lam = (np.array(x, dtype=float) for x in state)
@@ -240,8 +244,8 @@ class GeneralizedAlphaStepper:
                 fresh = True
             converged, reason, norm_old, rate = False, "", None, 0.0
             for _ in range(NEWTON_MAXITER):
-                g, G, gt, _, _ = asm.constraints(q, t1)
-                f, _, _ = asm.forces(q, v, t1)
+                g, G, _, _, _ = asm.constraints(q, t1, derivatives=self.full)
+                f, _, _ = asm.forces(q, v, t1, derivatives=self.full)
                 res = np.concatenate([self.mass * qdd + G.T @ lam - f, g / bp])
                 if not np.all(np.isfinite(res)):
                     reason = "residual is not finite"

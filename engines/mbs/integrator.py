@@ -158,6 +158,7 @@ def simulate(
     path: str = "auto",
     progress=None,
     recover_multipliers: bool = False,
+    lean_residual: bool = True,
 ) -> SimulationResult:
     """Integrate a planar multibody system with generalized-alpha (see the module contract).
 
@@ -191,6 +192,10 @@ def simulate(
         ``progress(t, fraction)``; returning False cancels.
     recover_multipliers : bool
         Recompute ``v, a, lam`` of the stored rows from the index-1 equations (contract rule 4).
+    lean_residual : bool
+        Newton iterations that keep the iteration matrix evaluate the residual alone, without the
+        derivative blocks only the matrix needs (the same residual to the bit, less work). False: the
+        full evaluation of before (kept for the bench's "before" column).
 
     Returns
     -------
@@ -234,13 +239,13 @@ def simulate(
     if run_path == PATH_COMPILED:
         result = compiled_module().run_compiled(
             assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
-            store_every, progress, note,
+            store_every, progress, note, lean_residual,
         )
     else:
         result = _run_numpy(
             assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,
             error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
-            project_velocities,
+            project_velocities, lean_residual,
         )
         result.reaction_kernel = _reactions
     if recover_multipliers:
@@ -266,11 +271,11 @@ def _reactions(assembly, q, lam):
 
 
 def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol, err_atol, err_rtol,
-               min_step, max_step, reuse, store_every, progress, note, project):
+               min_step, max_step, reuse, store_every, progress, note, project, lean=True):
     span = t_end - t0
     h = min(step, max_step) if adaptive else fixed_steps(t0, t_end, step)[1]
     stepper = GeneralizedAlphaStepper(
-        assembly, t0, state0, rho_inf, atol, rtol, reuse, h0=h, project_velocities=project
+        assembly, t0, state0, rho_inf, atol, rtol, reuse, h0=h, project_velocities=project, lean_residual=lean
     )
     rows = [(t0, stepper.q, stepper.v, stepper.qdd, stepper.lam)]
     status, message, rejected, steps = STATUS_SUCCESS, "", 0, 0

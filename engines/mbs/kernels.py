@@ -18,6 +18,11 @@ Constraint kernel outputs for an element with m equations (caller zeroes them):
 function's value, or the Fourier series of ``fourier_law``, whose derivative by its reference
 angle the assembly turns into the column ``U dF/dtheta_ref`` of ``df/dq``).
 
+Residual only (``derivatives=False``): the blocks that only the iteration matrix needs are neither
+computed nor written (``H``, ``gt`` of the constraints; ``dQdq``, ``dQdv``, ``U`` of the forces; the slope
+of ``fourier_law``), so the caller need not zero them; ``g``, ``G`` and ``Q`` are the same numbers as
+with ``derivatives=True`` (the same operations in the same order).
+
 Magnitude laws (``constants.LAW_*``): a moment's parameter row is ``(value, damping, slope,
 until)`` and its moment ``value [+ slope min(t, until) | + ext] - damping omega_i``; a point
 force's magnitude is its ``value`` (``+ ext`` for ``LAW_FOURIER``, ``= ext`` for ``LAW_USER``).
@@ -48,23 +53,25 @@ from .constants import (
 )
 
 
-def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
-    """Evaluate one constraint element (see the module docstring for the outputs)."""
-    ci = math.cos(qe[2])
-    si = math.sin(qe[2])
-    cj = math.cos(qe[5])
-    sj = math.sin(qe[5])
+def constraint_kernel(ctype, p, qe, t, g, G, H, gt, derivatives=True):
+    """Evaluate one constraint element (see the module docstring for the outputs; ``derivatives=False``:
+    ``g`` and ``G`` only)."""
     if ctype == C_ANGULAR_VELOCITY:
         g[0] = qe[2] - qe[5] - p[0] * t - p[1]
         G[0, 2] = 1.0
         G[0, 5] = -1.0
-        gt[0] = -p[0]
+        if derivatives:
+            gt[0] = -p[0]
         return
     if ctype == C_GEAR:  # linear in the angles: no Hessian, no time derivative
         g[0] = qe[2] - p[0] * qe[5] - p[1]
         G[0, 2] = 1.0
         G[0, 5] = -p[0]
         return
+    ci = math.cos(qe[2])
+    si = math.sin(qe[2])
+    cj = math.cos(qe[5])
+    sj = math.sin(qe[5])
     asix = ci * p[0] - si * p[1]
     asiy = si * p[0] + ci * p[1]
     asjx = cj * p[2] - sj * p[3]
@@ -86,10 +93,11 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
         G[1, 2] = bsiy
         G[1, 4] = -1.0
         G[1, 5] = -bsjy
-        H[0, 2, 2] = -asix
-        H[0, 5, 5] = asjx
-        H[1, 2, 2] = -asiy
-        H[1, 5, 5] = asjy
+        if derivatives:
+            H[0, 2, 2] = -asix
+            H[0, 5, 5] = asjx
+            H[1, 2, 2] = -asiy
+            H[1, 5, 5] = asjy
         if ctype == C_FIXED:
             g[2] = qe[5] - qe[2] - p[4]
             G[2, 2] = -1.0
@@ -110,6 +118,8 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
         G[1, 3] = ngx
         G[1, 4] = ngy
         G[1, 5] = ngx * bsjx + ngy * bsjy
+        if not derivatives:
+            return
         H[1, 2, 2] = -(ngx * dx + ngy * dy) - (bnx * bsix + bny * bsiy)
         H[1, 2, 0] = -bnx
         H[1, 0, 2] = -bnx
@@ -138,15 +148,19 @@ def constraint_kernel(ctype, p, qe, t, g, G, H, gt):
         coly = (d0y, d1y, d2y, d3y, d4y, d5y)
         for a in range(6):
             G[0, a] = (dx * colx[a] + dy * coly[a]) / length
-            for b in range(6):
-                H[0, a, b] = (colx[a] * colx[b] + coly[a] * coly[b]) / length
+            if derivatives:
+                for b in range(6):
+                    H[0, a, b] = (colx[a] * colx[b] + coly[a] * coly[b]) / length
+        if not derivatives:
+            return
         H[0, 2, 2] += (dx * asix + dy * asiy) / length
         H[0, 5, 5] -= (dx * asjx + dy * asjy) / length
         return
 
 
-def fourier_law(data, start, harmonics, angle):
-    """``(F, dF/dangle)`` of ``F = a0 + sum_k c_k cos(k x) + d_k sin(k x)``, ``x = s (angle - theta0)``.
+def fourier_law(data, start, harmonics, angle, derivatives=True):
+    """``(F, dF/dangle)`` of ``F = a0 + sum_k c_k cos(k x) + d_k sin(k x)``, ``x = s (angle - theta0)``
+    (``derivatives=False``: the slope is not summed and returned as 0).
 
     ``data[start:]`` holds ``(s, theta0, a0, c_1, d_1, c_2, d_2, ...)`` (``FOURIER_HEADER`` entries,
     then ``harmonics`` pairs). cos(k x), sin(k x) by the rotation recurrence from cos x, sin x: two
@@ -165,16 +179,23 @@ def fourier_law(data, start, harmonics, angle):
         a = data[base + 2 * k]
         b = data[base + 2 * k + 1]
         value += a * ck + b * sk
-        slope += (k + 1) * (b * ck - a * sk)
+        if derivatives:
+            slope += (k + 1) * (b * ck - a * sk)
         ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
     return value, s * slope
 
 
-def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
+def projected(ddx, ddy, pxx, pxy, pyy, cx, cy):
+    """``dd^T P c`` for the symmetric 2 x 2 ``P = [[pxx, pxy], [pxy, pyy]]`` and the column ``c = (cx, cy)``."""
+    return ddx * (pxx * cx + pxy * cy) + ddy * (pxy * cx + pyy * cy)
+
+
+def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U, derivatives=True):
     """Evaluate one force element; ``ext`` is the user-function value (``LAW_USER``) or the
-    Fourier series (``LAW_FOURIER``), 0 otherwise."""
+    Fourier series (``LAW_FOURIER``), 0 otherwise (``derivatives=False``: ``Q`` only)."""
     if ftype == F_MOMENT:
-        U[2] = 1.0
+        if derivatives:
+            U[2] = 1.0
         if law == LAW_USER:
             Q[2] = ext
             return
@@ -184,7 +205,8 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
         elif law == LAW_FOURIER:
             value += ext
         Q[2] = value - p[1] * ve[2]
-        dQdv[2, 2] = -p[1]
+        if derivatives:
+            dQdv[2, 2] = -p[1]
         return
     if ftype == F_ROTATIONAL_SPRING_DAMPER or ftype == F_DEADBAND_SPRING or ftype == F_ROTATIONAL_FRICTION:
         # a moment on body i, its negative on body j, of x = theta_j - theta_i - free and s = w_j - w_i:
@@ -205,6 +227,8 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
             c = p[0] / p[1] * (1.0 - th * th)
         Q[2] = moment
         Q[5] = -moment
+        if not derivatives:
+            return
         dQdq[2, 2] = -k
         dQdq[2, 5] = k
         dQdq[5, 2] = k
@@ -235,16 +259,25 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
         ey = si * p[4] + ci * p[5]
         force = ext if law == LAW_USER else (p[6] + ext if law == LAW_FOURIER else p[6])
         for a in range(6):
-            U[a] = colx[a] * ex + coly[a] * ey
-            Q[a] = force * U[a]
-            # de/dtheta_i = B e = (-ey, ex)
-            dQdq[a, 2] += force * (-colx[a] * ey + coly[a] * ex)
+            u = colx[a] * ex + coly[a] * ey
+            Q[a] = force * u
+            if derivatives:
+                U[a] = u
+                # de/dtheta_i = B e = (-ey, ex)
+                dQdq[a, 2] += force * (-colx[a] * ey + coly[a] * ex)
+        if not derivatives:
+            return
         dQdq[2, 2] += force * (ex * asix + ey * asiy)
         dQdq[5, 5] -= force * (ex * asjx + ey * asjy)
         return
     length = math.sqrt(dx * dx + dy * dy)
     ex = dx / length
     ey = dy / length
+    if ftype == F_LINE_FORCE and not derivatives:
+        force = ext if law == LAW_USER else (p[4] + ext if law == LAW_FOURIER else p[4])
+        for a in range(6):
+            Q[a] = force * (colx[a] * ex + coly[a] * ey)
+        return
     # projector (I - e e^T) / L
     pxx = (1.0 - ex * ex) / length
     pxy = -ex * ey / length
@@ -271,13 +304,21 @@ def force_kernel(ftype, law, p, qe, ve, t, ext, Q, dQdq, dQdv, U):
             ddy += coly[a] * ve[a]
         ldot = ex * ddx + ey * ddy
         tension = k * (length - p[6]) + c * ldot
-        # dLdot/dq = dd^T (I - e e^T) D / L + e^T d(D v)/dq
-        dldot = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-        for b in range(6):
-            dldot[b] = ddx * (pxx * colx[b] + pxy * coly[b]) + ddy * (pxy * colx[b] + pyy * coly[b])
-        dldot[2] += (ex * asix + ey * asiy) * ve[2]
-        dldot[5] -= (ex * asjx + ey * asjy) * ve[5]
-        dl = [colx[b] * ex + coly[b] * ey for b in range(6)]
+        if not derivatives:
+            for a in range(6):
+                Q[a] = -tension * (colx[a] * ex + coly[a] * ey)
+            return
+        # dLdot/dq = dd^T (I - e e^T) D / L + e^T d(D v)/dq (tuples, not lists: nothing allocates)
+        dldot = (
+            projected(ddx, ddy, pxx, pxy, pyy, colx[0], coly[0]),
+            projected(ddx, ddy, pxx, pxy, pyy, colx[1], coly[1]),
+            projected(ddx, ddy, pxx, pxy, pyy, colx[2], coly[2]) + (ex * asix + ey * asiy) * ve[2],
+            projected(ddx, ddy, pxx, pxy, pyy, colx[3], coly[3]),
+            projected(ddx, ddy, pxx, pxy, pyy, colx[4], coly[4]),
+            projected(ddx, ddy, pxx, pxy, pyy, colx[5], coly[5]) - (ex * asjx + ey * asjy) * ve[5],
+        )
+        dl = (colx[0] * ex + coly[0] * ey, colx[1] * ex + coly[1] * ey, colx[2] * ex + coly[2] * ey,
+              colx[3] * ex + coly[3] * ey, colx[4] * ex + coly[4] * ey, colx[5] * ex + coly[5] * ey)
         for a in range(6):
             Q[a] = -tension * dl[a]
             for b in range(6):

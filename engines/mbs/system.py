@@ -254,12 +254,16 @@ class Assembly:
         )
 
     # ---- numpy-path evaluation -------------------------------------------------------------
-    def constraints(self, q, t, lam=None, v=None):
+    def constraints(self, q, t, lam=None, v=None, derivatives=True):
         """Constraint residual and derivatives at ``(q, t)``.
 
         Returns ``g (m,)``, ``G (m, n)``, ``g_t (m,)``, ``K (n, n) = d(G^T lam)/dq`` (zeros if
         ``lam`` is None) and ``conv (m,) = (dG/dq v) v`` (zeros if ``v`` is None).
+        ``derivatives=False`` (a residual alone): ``g`` and ``G`` only, ``g_t`` zeros, no Hessians
+        (``lam`` and ``v`` must then be None).
         """
+        if not derivatives and (lam is not None or v is not None):
+            raise ValueError("constraints(derivatives=False) computes no Hessians: lam and v must be None")
         n, m = self.n, self.m
         qpad = np.append(q, 0.0)
         vpad = None if v is None else np.append(v, 0.0)
@@ -270,8 +274,9 @@ class Assembly:
         conv = np.zeros(m)
         for e in range(self.c_type.shape[0]):
             neq, row, idx = self.c_neq[e], self.c_row[e], self.c_idx[e]
-            ge, Ge, He, gte = np.zeros(neq), np.zeros((neq, 6)), np.zeros((neq, 6, 6)), np.zeros(neq)
-            constraint_kernel(self.c_type[e], self.c_par[e], qpad[idx], t, ge, Ge, He, gte)
+            ge, Ge, gte = np.zeros(neq), np.zeros((neq, 6)), np.zeros(neq)
+            He = np.zeros((neq, 6, 6)) if derivatives else None
+            constraint_kernel(self.c_type[e], self.c_par[e], qpad[idx], t, ge, Ge, He, gte, derivatives)
             sl = slice(row, row + neq)
             g[sl] = ge
             gt[sl] = gte
@@ -291,37 +296,43 @@ class Assembly:
                 ext[e] = float(function(t, q, v))
         return ext
 
-    def law_values(self, q):
-        """Values and reference-angle derivatives of the Fourier laws, two (F,) arrays (0 elsewhere)."""
+    def law_values(self, q, derivatives=True):
+        """Values and reference-angle derivatives of the Fourier laws, two (F,) arrays (0 elsewhere; the
+        derivatives all 0 with ``derivatives=False``)."""
         value = np.zeros(self.f_type.shape[0])
         slope = np.zeros(self.f_type.shape[0])
         for e in np.flatnonzero(self.f_law == LAW_FOURIER):
             ref, start, harmonics = self.f_lidx[e]
-            value[e], slope[e] = fourier_law(self.f_ldata, start, harmonics, q[ref])
+            value[e], slope[e] = fourier_law(self.f_ldata, start, harmonics, q[ref], derivatives)
         return value, slope
 
-    def forces(self, q, v, t):
-        """Applied generalized forces ``f (n,)`` and their derivatives ``df/dq, df/dv (n, n)``."""
+    def forces(self, q, v, t, derivatives=True):
+        """Applied generalized forces ``f (n,)`` and their derivatives ``df/dq, df/dv (n, n)``
+        (``derivatives=False``: ``f`` alone, the derivatives None)."""
         n = self.n
         qpad = np.append(q, 0.0)
         vpad = np.append(v, 0.0)
         f = np.append(self.gravity_force, 0.0)
-        dfdq = np.zeros((n + 1, n + 1))
-        dfdv = np.zeros((n + 1, n + 1))
+        dfdq = np.zeros((n + 1, n + 1)) if derivatives else None
+        dfdv = np.zeros((n + 1, n + 1)) if derivatives else None
         ext = self.user_values(q, v, t)
-        law_value, law_slope = self.law_values(q)
+        law_value, law_slope = self.law_values(q, derivatives)
         ext += law_value
         for e in range(self.f_type.shape[0]):
             idx = self.f_idx[e]
-            Qe, Kq, Kv, U = np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)
-            force_kernel(
-                self.f_type[e], self.f_law[e], self.f_par[e], qpad[idx], vpad[idx], t, ext[e], Qe, Kq, Kv, U
-            )
+            Qe = np.zeros(6)
+            Kq, Kv, U = (np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6)) if derivatives else (None, None, None)
+            force_kernel(self.f_type[e], self.f_law[e], self.f_par[e], qpad[idx], vpad[idx], t, ext[e], Qe, Kq, Kv,
+                         U, derivatives)
             np.add.at(f, idx, Qe)
+            if not derivatives:
+                continue
             np.add.at(dfdq, (idx[:, None], idx[None, :]), Kq)
             np.add.at(dfdv, (idx[:, None], idx[None, :]), Kv)
             if law_slope[e] != 0.0:
                 np.add.at(dfdq, (idx, self.f_lidx[e, 0]), U * law_slope[e])
+        if not derivatives:
+            return f[:n], None, None
         return f[:n], dfdq[:n, :n], dfdv[:n, :n]
 
     def with_parameters(self, **arrays) -> Assembly:
