@@ -22,10 +22,11 @@ run: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check engines backend tests bench
 
-# Two legs: everything with numba (the compiled MBS path), then the MBS tests on the numpy path alone.
+# Two legs: everything with numba (the compiled MBS path), then the MBS tests on the numpy path alone
+# (the long physics checks of the first leg excepted: the numpy path is 10-100x slower per step).
 test: $(STAMP) lint
 	$(BIN)/python -m pytest -q
-	CRANKSIM_NUMBA=0 $(BIN)/python -m pytest -q -p no:cacheprovider tests/engines/mbs tests/engines/cranktrain_mbs
+	CRANKSIM_NUMBA=0 $(BIN)/python -m pytest -q -p no:cacheprovider -m "not slow" tests/engines/mbs tests/engines/cranktrain_mbs
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
