@@ -196,6 +196,7 @@ def test_compiled_path_equals_numpy_path_on_the_cranktrain():
                     runups[0].series["section_moment_amplitude_nm"][0], rtol=1e-9)
 
 
+@pytest.mark.slow  # 100 revolutions / a whole run-up: 40-50 s on the numpy path
 def test_two_cylinder_hundred_revolutions_hold_speed_and_amplitude():
     """Issue 5 / thesis 5.4: 100 revolutions at 4000 rpm from the steady-state start, no settling. Measured:
     mean 3999.9967 rpm (drift -1.6e-4 rpm per cycle), speed swing 1.725863..1.725927 rad/s per cycle."""
@@ -211,6 +212,7 @@ def test_two_cylinder_hundred_revolutions_hold_speed_and_amplitude():
     assert 1.5 < swing.mean() < 2.0
 
 
+@pytest.mark.slow  # 100 revolutions / a whole run-up: 40-50 s on the numpy path
 def test_run_up_shows_the_resonances_the_frequency_sweep_predicts():
     """Run-up 1000-7000 rpm of thesis-2cyl-gas with the RunupOptions defaults (2000 rpm/s) and the thesis'
     constant step of 1/800 of the first revolution; the gas curve follows the speed, as in the sweep.
