@@ -2,10 +2,12 @@
 
 Steps: the step the run will take (``steps_per_rev = "auto"`` resolved by the same chooser the run uses,
 :func:`engines.cranktrain_mbs.accuracy.choose_steps`) over the simulated time, the error estimate's run at
-half the step included. Memory: the integrator stores every step, ``t, q, v, a, lam`` (``1 + 3 n + m``
-floats for ``n`` coordinates and ``m`` constraints of the assembled system); the result builders, the
-consistent reactions and the stacking of the stored rows hold a few times that at the peak
-(``ROW_COPIES``, measured). The steady run starts from the analytical dynamics, whose memory may be the larger.
+half the step included. Memory: the integrator stores a row ``t, q, v, a, lam`` (``1 + 3 n + m`` floats for
+``n`` coordinates and ``m`` constraints of the assembled system) per kept step: the steady run keeps the steps
+from the start of its last settle cycle on (``simulate(store_from=)``, :func:`.steady.store_from_s`) and tracks
+the crank angle at every step (``TRACKED_FLOATS`` per step); the run-up keeps every step. The result builders,
+the consistent reactions and the stacking of the stored rows hold a few times that at the peak (``ROW_COPIES``,
+measured). The steady run starts from the analytical dynamics, whose memory may be the larger.
 """
 
 import math
@@ -15,11 +17,13 @@ from engines.core.units import revolution_s
 from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
 from engines.description.cranktrain import Cranktrain
 
-ROW_COPIES = 4.0  # Peak bytes of a steady run over the bytes of its stored rows (measured 3.3-4.3).
+ROW_COPIES = 10.0  # Peak bytes of a steady run over the bytes of its stored rows, which are now mostly the reported
+# ones and their post-processing (measured 5.7-10.6 on thesis-4cyl-gas, 1-3 reported cycles, 2000-3000 steps/rev).
 RUNUP_ROW_COPIES = 2.5  # The same for a run-up, whose segments are concatenated once (measured 2.2).
 CONSTANT_SPEED_STEPS = 400  # steps_per_rev "auto" with constant_speed (steady.run_mbs).
 STEADY_SERIES = (7, 9)  # Reported curves: this many, plus this many per cylinder (measured on the presets).
 RUNUP_CURVES_PER_SECTION = 2  # Window curves per section (moment and twist amplitudes), one row per working cycle.
+TRACKED_FLOATS = 3  # Floats per step of the steady run's tracked crank angle (record, its copy, its time).
 
 
 def row_floats(spec: Cranktrain) -> int:
@@ -47,17 +51,19 @@ def estimate_steady_cost(spec: Cranktrain, options: MbsOptions) -> Cost:
     from engines.rigid_shaft.analytic import estimate_cost as analytic_cost
 
     per_rev = steady_steps_per_rev(spec, options)
-    revs = options.total_cycles * spec.cycle_deg / 360.0
+    cycle_revs = spec.cycle_deg / 360.0
+    revs = options.total_cycles * cycle_revs
     run = per_rev * revs * (1.0 + RUN_MARGIN)
     runs = 3 if options.error_estimate else 1  # the run, and the run at half the step (twice the steps)
     steps = run * runs
+    stored = (run - per_rev * max(options.settle_cycles - 1, 0) * cycle_revs) * runs  # from the last settle cycle
     reported = per_rev * round(spec.cycle_deg / 360.0) * options.cycles
     values = reported * (STEADY_SERIES[0] + STEADY_SERIES[1] * spec.n_cylinders)
     chosen = f"{per_rev} (auto)" if options.steps_per_rev == "auto" else f"{per_rev}"
     note = (f"steps_per_rev {chosen} x {revs:g} rev ({options.settle_cycles} + {options.cycles} cycles)"
             + (" x 3 (error estimate at half the step)" if runs == 3 else ""))
     which = ("options.steps_per_rev", "options.settle_cycles", "options.cycles")
-    rows = ROW_COPIES * FLOAT_BYTES * row_floats(spec) * steps
+    rows = ROW_COPIES * FLOAT_BYTES * (row_floats(spec) * stored + TRACKED_FLOATS * steps)
     start = 0.0 if options.constant_speed else analytic_cost(spec, AnalyticOptions()).bytes  # the steady-state start
     return Cost(steps=steps, bytes=max(rows, start), values=values, note=note, steps_options=which,
                 bytes_options=which)

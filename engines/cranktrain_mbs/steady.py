@@ -122,6 +122,20 @@ class _Integration:
     reached_cycles: float
 
 
+def store_from_s(spec: Cranktrain, settle_cycles: int) -> float:
+    """Time from which a steady run stores its rows: the nominal start of the last settle cycle (0 without
+    settle cycles). The reported cycles, the spline margin before them and the last cycle's dissipated energy
+    lie after it; the cycle mean speeds and the drift come from the crank angle tracked at every step."""
+    return max(settle_cycles - 1, 0) * spec.cycle_deg / 360.0 * revolution_s(spec.speed_rpm)
+
+
+def covers_report(model, sim, settle_cycles: int, cycle_rad: float) -> bool:
+    """True if the stored rows of ``sim`` begin at least ``SPLINE_MARGIN_ROWS`` rows before the reported cycles
+    (the shaft may run ahead of the nominal speed that ``store_from_s`` assumes)."""
+    shaft = sim.coordinate("crank1") - model.pin_offsets_rad[0]
+    return sim.t[0] == 0.0 or int(np.searchsorted(shaft, settle_cycles * cycle_rad)) >= SPLINE_MARGIN_ROWS
+
+
 def _integrate(spec, omega0, options, steps_per_rev, cycles, load, progress, label, share) -> _Integration:
     model = build_model(spec, omega0, options, load=load, absolute_reference_rad_s=spec.omega_rad_s)
     rev_s = revolution_s(spec.speed_rpm)
@@ -130,17 +144,25 @@ def _integrate(spec, omega0, options, steps_per_rev, cycles, load, progress, lab
     t_end = cycles * spec.cycle_deg / 360.0 * rev_s * (1.0 + RUN_MARGIN) + 4 * step
     started = time.perf_counter()
     sim = None
-    for _ in range(2):  # a second, longer attempt when a slow (not stalled) shaft did not finish
+    store_from = store_from_s(spec, options.settle_cycles)
+    for _ in range(3):  # longer when a slow (not stalled) shaft did not finish; all rows when a fast one ran ahead
         sim = simulate(model.system, t_end, step, rho_inf=options.rho_inf, path=options.path,
-                       progress=progress_adapter(progress, label, t_end, share))
+                       progress=progress_adapter(progress, label, t_end, share), store_from=store_from,
+                       track=(("crank1", "theta"),))
         if not sim.success:
             break
         reached = (sim.coordinate("crank1")[-1] - model.pin_offsets_rad[0]) / cycle_rad
-        if reached >= cycles or reached < STALL_FRACTION * cycles:
+        if reached < STALL_FRACTION * cycles:
             break
+        if reached >= cycles:
+            if covers_report(model, sim, options.settle_cycles, cycle_rad):
+                break
+            store_from = None
+            continue
         t_end = t_end * cycles / reached * (1.0 + RUN_MARGIN) + 4 * step
     stats = {"steps": sim.stats.steps, "newton_iterations": sim.stats.newton_iterations,
-             "factorizations": sim.stats.factorizations, "solve_wall_s": time.perf_counter() - started}
+             "factorizations": sim.stats.factorizations, "stored_rows": len(sim.t),
+             "solve_wall_s": time.perf_counter() - started}
     reached = (sim.coordinate("crank1")[-1] - model.pin_offsets_rad[0]) / cycle_rad if sim.success else 0.0
     return _Integration(model, sim, stats, float(reached))
 
@@ -151,7 +173,7 @@ def _status_failure(spec, run: _Integration, options, stats) -> ModelResult | No
         return ModelResult(model="mbs", spec=spec, status="failed" if sim.status == "failed" else "cancelled",
                            message=f"multibody integration {sim.status}: {sim.message}", scalars=stats)
     if run.reached_cycles < options.total_cycles:
-        duration = sim.t[-1] - sim.t[0]
+        duration = sim.t[-1]  # from t = 0 (the stored rows may begin later)
         mean_rpm = rad_s_to_rpm(run.reached_cycles * math.radians(spec.cycle_deg) / duration)
         return failed("mbs", spec, f"the shaft stalled: it turned only {run.reached_cycles:.3f} of"
                                    f" {options.total_cycles} cycles in {duration:.4g} s (mean speed {mean_rpm:.0f} rpm,"
@@ -166,7 +188,9 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
     cycle_rev = spec.cycle_deg / 360.0
     shaft_rad = sim.coordinate("crank1") - model.pin_offsets_rad[0]
     start = options.settle_cycles * cycle
-    bounds = CubicSpline(shaft_rad, sim.t)(np.arange(options.total_cycles + 1) * cycle)
+    # cycle boundaries from the crank angle at every step (the stored rows begin at the last settle cycle)
+    bounds = CubicSpline(sim.tracked[:, 0] - model.pin_offsets_rad[0], sim.tracked_t)(
+        np.arange(options.total_cycles + 1) * cycle)
     # The reported cycles (and a margin for the spline) get the consistent index-1 velocities and
     # multipliers: the index-3 ones carry an O(h) error of 0.4 % of the free-force amplitude at 400 steps/rev.
     first = max(0, int(np.searchsorted(shaft_rad, start)) - SPLINE_MARGIN_ROWS)

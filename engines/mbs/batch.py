@@ -24,7 +24,8 @@ SHARED_TABLES = TOPOLOGY_TABLES  # must agree between the variants
 
 
 def simulate_batch(
-    systems, t_end, step, *, rho_inf=0.9, t_start=0.0, newton_atol=1e-12, newton_rtol=NEWTON_RTOL, store_every=1
+    systems, t_end, step, *, rho_inf=0.9, t_start=0.0, newton_atol=1e-12, newton_rtol=NEWTON_RTOL, store_every=1,
+    store_from=None,
 ):
     """Integrate V variants of one model with fixed steps; return a list of V ``SimulationResult``.
 
@@ -32,7 +33,7 @@ def simulate_batch(
     ----------
     systems : sequence of MultibodySystem or Assembly
         Same topology (``SHARED_TABLES`` equal), no user-function forces.
-    t_end, step, rho_inf, t_start, newton_atol, newton_rtol, store_every
+    t_end, step, rho_inf, t_start, newton_atol, newton_rtol, store_every, store_from
         As in ``simulate``.
     """
     assemblies = [s.assemble() if isinstance(s, MultibodySystem) else s for s in systems]
@@ -54,7 +55,8 @@ def simulate_batch(
         raise ValueError(f"store_every must be an integer >= 1, got {store_every!r}")
     if not numba_available():
         return [simulate(asm, t_end, step, rho_inf=rho_inf, t_start=t_start, newton_atol=newton_atol,
-                         newton_rtol=newton_rtol, store_every=store_every, path="numpy") for asm in assemblies]
+                         newton_rtol=newton_rtol, store_every=store_every, path="numpy", store_from=store_from)
+                for asm in assemblies]
     states, failed = [], {}
     for k, asm in enumerate(assemblies):
         try:
@@ -63,4 +65,4 @@ def simulate_batch(
             failed[k] = str(exc) or "initial index-1 system is singular"
             states.append((asm.q0, asm.v0, np.zeros(asm.n), np.zeros(asm.m)))
     return compiled_module().run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, newton_atol,
-                                       newton_rtol, store_every)
+                                       newton_rtol, store_every, store_from=store_from)

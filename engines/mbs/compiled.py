@@ -28,6 +28,7 @@ from .generalized_alpha import (
     NEWTON_MAXITER,
     REFRESH_RATE,
     chung_hulbert,
+    first_stored_step,
     fixed_steps,
     starting_acceleration,
 )
@@ -41,13 +42,15 @@ MIN_CHUNK = 20  # Fewest steps per compiled call when reporting progress.
 @njit(cache=True)
 def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
             coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, AB, C, D, E, pos, lay,
-            piv, out_q, out_v, out_qdd, out_lam, stats):
+            piv, out_q, out_v, out_qdd, out_lam, stats, track_idx, out_track):
     """Advance ``nsteps`` fixed steps in place; return ``(code, steps_done, rows_written)``.
 
-    coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol, lean): ``lean`` 1 evaluates the residual-only
-    iterations without the derivative blocks (``evaluation._evaluate``), 0 in full as before;
+    coef = (alpha_m, alpha_f, beta, gamma, h, atol, rtol, lean, first, keep_last): ``lean`` 1 evaluates the
+    residual-only iterations without the derivative blocks (``evaluation._evaluate``), 0 in full as before;
     flags = (have_prev, lu_valid, refresh); stats += (newton iterations, factorizations, steps). The outputs
-    get the state after every ``store_every``-th step and after the last one, rows written from 0 on.
+    get the state after every ``store_every``-th step and after the last one, rows written from 0 on, but
+    only from step ``first`` (1-based) on, the last one kept before it if ``keep_last`` (``store_from``).
+    ``out_track[step, j]`` gets coordinate ``track_idx[j]`` after every step.
     ``AB, C, D, E, pos, lay, piv``: the iteration matrix in its layout (``banded``); a singular band
     block switches ``pos, lay`` to dense for the rest of the run.
     """
@@ -57,6 +60,8 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
     sol = np.zeros(N)
     am, af, beta, gamma, h, atol, rtol = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
     full = coef[7] == 0.0
+    first = int(coef[8])
+    keep_last = coef[9] != 0.0
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
     gp = h * gamma * (1.0 - af) / (1.0 - am)
     ap = (1.0 - af) / (1.0 - am)
@@ -147,7 +152,10 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
                 return (CODE_NOT_FINITE if not finite else CODE_NEWTON_FAILED), step, rows
             flags[2] = 1
             fresh_tried = True
-        store = (step + 1) % store_every == 0 or step == nsteps - 1
+        last = step == nsteps - 1
+        store = ((step + 1) % store_every == 0 or last) and (step + 1 >= first or (keep_last and last))
+        for j in range(track_idx.shape[0]):
+            out_track[step, j] = q1[track_idx[j]]
         for k in range(n):
             qdd_prev[k] = qdd[k]
             q[k] = q1[k]
@@ -173,6 +181,8 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
 def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
                   coef, t0, nsteps, store_every, q, v, a, qdd, lam, qdd_prev, lam_prev, flags, AB, C, D, E, pos, lay,
                   piv, out_q, out_v, out_qdd, out_lam, stats, codes, done, written):
+    no_track = np.zeros(0, dtype=np.int64)
+    track = np.zeros((0, 0))
     """``advance`` for V variants at once: every array gains a leading axis of length V
     (``c_type``, ``c_idx``, ``c_row``, ``c_neq``, ``f_type``, ``f_law``, ``f_idx``, ``coef`` and
     ``t0`` are shared)."""
@@ -180,7 +190,8 @@ def advance_batch(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law,
         code, steps, rows = advance(mass[k], grav[k], c_type, c_idx, c_row, c_neq, c_par[k], f_type, f_law,
                                     f_idx, f_par[k], f_lidx, f_ldata[k], coef, t0, nsteps, store_every, q[k], v[k],
                                     a[k], qdd[k], lam[k], qdd_prev[k], lam_prev[k], flags[k], AB[k], C[k], D[k],
-                                    E[k], pos[k], lay[k], piv[k], out_q[k], out_v[k], out_qdd[k], out_lam[k], stats[k])
+                                    E[k], pos[k], lay[k], piv[k], out_q[k], out_v[k], out_qdd[k], out_lam[k], stats[k],
+                                    no_track, track)
         codes[k] = code
         done[k] = steps
         written[k] = rows
@@ -328,30 +339,43 @@ def new_workspace(assembly, state, a0, layout=None):
             *layout.storage(), layout.pos.copy(), layout.lay(), np.zeros(layout.size, dtype=np.int64)]
 
 
-def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note, lean=True):
+def stored_steps(steps, count, store_every, first, keep_last, success):
+    """0-based indices of the steps of one ``advance`` call (``count`` asked, ``steps`` done) whose rows it
+    writes: ``advance``'s rule, in numpy."""
+    stored = np.arange(store_every - 1, steps, store_every)
+    if success and (stored.size == 0 or stored[-1] != steps - 1):
+        stored = np.append(stored, steps - 1)
+    return stored[(stored + 1 >= first) | (keep_last & (stored == count - 1))]
+
+
+def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_every, progress, note, lean=True,
+                 store_from=None, track_idx=()):
     """Fixed-step run on the compiled path; returns a ``SimulationResult`` (see ``integrator``)."""
     nsteps, h = fixed_steps(t0, t_end, step)
+    first = first_stored_step(t0, h, nsteps, store_from)
     am, af, beta, gamma = chung_hulbert(rho_inf)
     q, v, qdd, lam = state0
     a0 = starting_acceleration(assembly, t0, q, v, qdd, (am - af) * h)
     ws = new_workspace(assembly, state0, a0)
-    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean)])
+    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean), 0.0, 0.0])
     n, m = assembly.n, assembly.m
     chunk = nsteps if progress is None else min(PROGRESS_CHUNK, max(MIN_CHUNK, -(-nsteps // PROGRESS_CALLS)))
     chunk -= chunk % store_every if chunk > store_every else 0  # chunk borders on stored steps
-    rows_max = nsteps // store_every + 2 + nsteps // max(chunk, 1)
+    kept = nsteps - max(first - 1, 0)  # steps from the first kept one on
+    rows_max = kept // store_every + 2 + kept // max(chunk, 1)
     out_q, out_v, out_a, out_lam = (np.zeros((rows_max, k)) for k in (n, n, n, m))
     out_t = np.zeros(rows_max)
+    track_idx = np.asarray(track_idx, dtype=np.int64)
+    out_track = np.zeros((nsteps, track_idx.size))
     stats = np.zeros(3, dtype=np.int64)
     done, rows, code, cancelled_at = 0, 0, CODE_SUCCESS, None
     tab = tables(assembly)
     while done < nsteps:
         count = min(chunk, nsteps - done)
+        coef[8], coef[9] = max(first - done, 0), float(done + count == nsteps)
         code, steps, written = advance(*tab, coef, t0 + done * h, count, store_every, *ws, out_q[rows:],
-                                       out_v[rows:], out_a[rows:], out_lam[rows:], stats)
-        stored = np.arange(store_every - 1, steps, store_every)
-        if code == CODE_SUCCESS and (stored.size == 0 or stored[-1] != steps - 1):
-            stored = np.append(stored, steps - 1)
+                                       out_v[rows:], out_a[rows:], out_lam[rows:], stats, track_idx, out_track[done:])
+        stored = stored_steps(steps, count, store_every, coef[8], done + count == nsteps, code == CODE_SUCCESS)
         out_t[rows : rows + written] = t0 + (done + stored[:written] + 1) * h
         done += steps
         rows += written
@@ -362,19 +386,28 @@ def run_compiled(assembly, t0, t_end, step, state0, rho_inf, atol, rtol, store_e
             break
     if progress is not None and code == CODE_SUCCESS and cancelled_at is None:
         progress(t_end, 1.0)
-    arrays = (
-        np.concatenate([[t0], out_t[:rows]]),
-        np.vstack([state0[0], out_q[:rows]]),
-        np.vstack([state0[1], out_v[:rows]]),
-        np.vstack([state0[2], out_a[:rows]]),
-        np.vstack([np.reshape(state0[3], (1, m)), out_lam[:rows]]),
-    )
+    arrays = with_initial_row(state0, t0, m, first == 0 or rows == 0,
+                              (out_t[:rows], out_q[:rows], out_v[:rows], out_a[:rows], out_lam[:rows]))
     stats_obj = SolverStatistics(int(stats[2]), int(stats[0]), int(stats[1]), 0)
     t_fail = t0 + (done + 1) * h
-    return compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at, compiled_reactions)
+    result = compiled_result(assembly, arrays, code, done, t_fail, stats_obj, note, cancelled_at, compiled_reactions)
+    if track_idx.size:
+        result.tracked_t = t0 + np.arange(done + 1) * h
+        result.tracked = np.vstack([state0[0][track_idx], out_track[:done]])
+    return result
 
 
-def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, rtol, store_every, lean=True):
+def with_initial_row(state0, t0, m, initial, arrays):
+    """``(t, q, v, a, lam)`` of the stored rows, the initial state in front if ``initial``."""
+    if not initial:
+        return tuple(np.array(x) for x in arrays)
+    t, q, v, a, lam = arrays
+    return (np.concatenate([[t0], t]), np.vstack([state0[0], q]), np.vstack([state0[1], v]),
+            np.vstack([state0[2], a]), np.vstack([np.reshape(state0[3], (1, m)), lam]))
+
+
+def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, rtol, store_every, lean=True,
+              store_from=None):
     """``advance_batch`` over V assemblies of one topology (``batch.simulate_batch`` checked them).
 
     ``states[k]`` is the consistent initial state of variant k (ignored for the indices in ``failed``,
@@ -395,20 +428,19 @@ def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, r
     c_par = np.stack([a.c_par for a in assemblies])
     f_par = np.stack([a.f_par for a in assemblies])
     f_ldata = np.stack([a.f_ldata for a in assemblies])
-    rows_max = nsteps // store_every + 2
+    first = first_stored_step(t_start, h, nsteps, store_from)
+    rows_max = (nsteps - max(first - 1, 0)) // store_every + 2
     out_q, out_v, out_a = (np.zeros((V, rows_max, n)) for _ in range(3))
     out_lam = np.zeros((V, rows_max, m))
     stats = np.zeros((V, 3), dtype=np.int64)
     codes = np.zeros(V, dtype=np.int64)
     done = np.zeros(V, dtype=np.int64)
     written = np.zeros(V, dtype=np.int64)
-    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean)])
+    coef = np.array([am, af, beta, gamma, h, atol, rtol, float(lean), first, 1.0])
     advance_batch(mass, grav, ref.c_type, ref.c_idx, ref.c_row, ref.c_neq, c_par, ref.f_type, ref.f_law,
                   ref.f_idx, f_par, ref.f_lidx, f_ldata, coef, t_start, nsteps, store_every, *stack, out_q,
                   out_v, out_a, out_lam, stats, codes, done, written)
-    steps = np.arange(store_every - 1, nsteps, store_every)
-    if steps.size == 0 or steps[-1] != nsteps - 1:
-        steps = np.append(steps, nsteps - 1)
+    steps = stored_steps(nsteps, nsteps, store_every, first, True, True)
     results = []
     for k, asm in enumerate(assemblies):
         if k in failed:
@@ -416,13 +448,8 @@ def run_batch(assemblies, states, failed, t_start, t_end, step, rho_inf, atol, r
             continue
         st = states[k]
         d, w = int(done[k]), int(written[k])
-        arrays = (
-            np.concatenate([[t_start], t_start + (steps[:w] + 1) * h]),
-            np.vstack([st[0], out_q[k, :w]]),
-            np.vstack([st[1], out_v[k, :w]]),
-            np.vstack([st[2], out_a[k, :w]]),
-            np.vstack([np.reshape(st[3], (1, m)), out_lam[k, :w]]),
-        )
+        arrays = with_initial_row(st, t_start, m, first == 0 or w == 0, (
+            t_start + (steps[:w] + 1) * h, out_q[k, :w], out_v[k, :w], out_a[k, :w], out_lam[k, :w]))
         s = SolverStatistics(int(stats[k, 2]), int(stats[k, 0]), int(stats[k, 1]), 0)
         results.append(compiled_result(asm, arrays, int(codes[k]), d, t_start + (d + 1) * h, s, "batch", None,
                                        compiled_reactions))

@@ -52,6 +52,14 @@ def fixed_steps(t0, t_end, step):
     return nsteps, span / nsteps
 
 
+def first_stored_step(t0, h, nsteps, store_from):
+    """Fixed steps of size h from t0: the count s of the first step whose row is kept, the first with
+    ``t0 + s h >= store_from`` (0: the initial row too; at most ``nsteps``, the last step is always kept)."""
+    if store_from is None:
+        return 0
+    return min(nsteps, max(0, math.ceil((store_from - t0) / h * (1.0 - TIME_EPS))))
+
+
 def chung_hulbert(rho_inf: float) -> tuple[float, float, float, float]:
     """Chung-Hulbert parameters ``(alpha_m, alpha_f, beta, gamma)`` for ``0 <= rho_inf <= 1``."""
     rho_inf = float(rho_inf)

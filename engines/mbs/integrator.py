@@ -33,7 +33,14 @@ Contract
    ``max|dq| <= newton_atol + newton_rtol * max|q_{n+1} - q_n|``.
 4. Output: a ``SimulationResult`` with one row per accepted step plus the initial row
    (``store_every`` keeps every k-th step): ``t, q, v, a (= q''), lam``, joint reactions,
-   ``stats``, ``status``, ``message``, ``path``. The index-3 scheme makes q exact to the Newton
+   ``stats``, ``status``, ``message``, ``path``. ``store_from`` (a time) keeps only the rows at or
+   after it (fixed step: from the first step ``t_start + s h >= store_from``; the initial row only if
+   ``store_from <= t_start``), the last row always (and the initial row when no other is kept, a run
+   that failed or was cancelled before it); the integrator's own state needs no stored row, so
+   nothing before it is kept (memory and preallocation scale with the kept steps). ``track``
+   (``(body, coordinate)`` pairs) records those coordinates at every step into ``tracked_t`` and
+   ``tracked`` whatever ``store_every`` and ``store_from`` drop (one float per step each).
+   The index-3 scheme makes q exact to the Newton
    tolerance, but its multipliers (and so the reactions) carry an O(h) error (0.4 % of a
    cranktrain's free-force amplitude at 400 steps/rev) and v satisfies ``G v + g_t = 0`` only to
    O(h^2). ``recover_multipliers=True`` replaces ``v, a, lam`` of every stored row by the
@@ -75,6 +82,7 @@ from .generalized_alpha import (
     SingularSystemError,
     consistent_initial_state,
     consistent_rows,
+    first_stored_step,
     fixed_steps,
 )
 from .results import SimulationResult, SolverStatistics, failed_at_start, generalized_reactions
@@ -159,6 +167,8 @@ def simulate(
     progress=None,
     recover_multipliers: bool = False,
     lean_residual: bool = True,
+    store_from: float | None = None,
+    track=(),
 ) -> SimulationResult:
     """Integrate a planar multibody system with generalized-alpha (see the module contract).
 
@@ -196,6 +206,10 @@ def simulate(
         Newton iterations that keep the iteration matrix evaluate the residual alone, without the
         derivative blocks only the matrix needs (the same residual to the bit, less work). False: the
         full evaluation of before (kept for the bench's "before" column).
+    store_from : float, optional
+        Keep only the rows from this time on (and the last one; contract rule 4).
+    track : sequence of (body, coordinate)
+        Coordinates recorded at every step (``result.tracked_t``, ``result.tracked``; rule 4).
 
     Returns
     -------
@@ -225,6 +239,13 @@ def simulate(
         raise ValueError(f"store_every must be an integer >= 1, got {store_every!r}")
     if progress is not None and not callable(progress):
         raise ValueError("progress must be callable progress(t, fraction) or None")
+    if store_from is not None and not math.isfinite(float(store_from)):
+        raise ValueError(f"store_from must be a finite time or None, got {store_from!r}")
+    store_from = None if store_from is None else float(store_from)
+    try:
+        track_idx = [assembly.coordinate_index[(body, coordinate)] for body, coordinate in track]
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f"track must be (body, coordinate) pairs of the system, got {track!r}") from None
     min_step = 1e-6 * step if min_step is None else _check_positive("min_step", min_step)
     max_step = (t_end - t_start) if max_step is None else _check_positive("max_step", max_step)
     run_path, note = choose_path(assembly, path, adaptive, project_velocities)
@@ -239,13 +260,13 @@ def simulate(
     if run_path == PATH_COMPILED:
         result = compiled_module().run_compiled(
             assembly, t_start, t_end, step, state0, rho_inf, newton_atol, newton_rtol,
-            store_every, progress, note, lean_residual,
+            store_every, progress, note, lean_residual, store_from, track_idx,
         )
     else:
         result = _run_numpy(
             assembly, t_start, t_end, step, state0, rho_inf, adaptive, newton_atol, newton_rtol,
             error_atol, error_rtol, min_step, max_step, reuse_jacobian, store_every, progress, note,
-            project_velocities, lean_residual,
+            project_velocities, lean_residual, store_from, track_idx,
         )
         result.reaction_kernel = _reactions
     if recover_multipliers:
@@ -271,13 +292,20 @@ def _reactions(assembly, q, lam):
 
 
 def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol, err_atol, err_rtol,
-               min_step, max_step, reuse, store_every, progress, note, project, lean=True):
+               min_step, max_step, reuse, store_every, progress, note, project, lean=True, store_from=None,
+               track_idx=()):
     span = t_end - t0
-    h = min(step, max_step) if adaptive else fixed_steps(t0, t_end, step)[1]
+    nsteps, h = fixed_steps(t0, t_end, step)
+    h = min(step, max_step) if adaptive else h
+    first = first_stored_step(t0, h, nsteps, store_from)  # fixed step: the count; adaptive: by time
     stepper = GeneralizedAlphaStepper(
         assembly, t0, state0, rho_inf, atol, rtol, reuse, h0=h, project_velocities=project, lean_residual=lean
     )
-    rows = [(t0, stepper.q, stepper.v, stepper.qdd, stepper.lam)]
+    initial = (t0, stepper.q, stepper.v, stepper.qdd, stepper.lam)
+    keep_initial = store_from is None or store_from <= t0 + TIME_EPS * span if adaptive else first == 0
+    rows = [initial] if keep_initial else []
+    track_idx = list(track_idx)
+    tracked = [(t0, stepper.q[track_idx])]
     status, message, rejected, steps = STATUS_SUCCESS, "", 0, 0
     while stepper.t < t_end - TIME_EPS * span:
         h_try = min(h, t_end - stepper.t) if adaptive else h
@@ -306,18 +334,26 @@ def _run_numpy(assembly, t0, t_end, step, state0, rho_inf, adaptive, atol, rtol,
             break
         stepper.accept(new)
         steps += 1
-        if steps % store_every == 0 or stepper.t >= t_end - TIME_EPS * span:
+        tracked.append((stepper.t, stepper.q[track_idx]))
+        last = stepper.t >= t_end - TIME_EPS * span
+        kept = (stepper.t >= store_from - TIME_EPS * span) if adaptive and store_from is not None else steps >= first
+        if (steps % store_every == 0 and kept) or last:
             rows.append((stepper.t, stepper.q, stepper.v, stepper.qdd, stepper.lam))
         if progress is not None and progress(stepper.t, (stepper.t - t0) / span) is False:
             status, message = STATUS_CANCELLED, f"cancelled by the progress callback at t = {stepper.t:.9g} s"
-            if rows[-1][0] != stepper.t:
+            if not rows or rows[-1][0] != stepper.t:
                 rows.append((stepper.t, stepper.q, stepper.v, stepper.qdd, stepper.lam))
             break
     if status == STATUS_SUCCESS:
         message = f"reached t_end = {t_end:.9g} s in {steps} steps"
     stats = SolverStatistics(steps, stepper.newton_iterations, stepper.factorizations, rejected)
+    rows = rows or [initial]  # failed before store_from: the initial row
     t, q, v, a, lam = (np.array([r[k] for r in rows]) for k in range(5))
-    return SimulationResult(
+    result = SimulationResult(
         t=t, q=q, v=v, a=a, lam=lam.reshape(len(rows), -1), status=status, message=message, stats=stats,
         path=PATH_NUMPY, path_note=note, assembly=assembly,
     )
+    if track_idx:
+        result.tracked_t = np.array([r[0] for r in tracked])
+        result.tracked = np.array([r[1] for r in tracked])
+    return result

@@ -114,7 +114,8 @@ def joint_reactions(assembly, q, lam, kernel=None) -> dict:
 
 @dataclass
 class SimulationResult:
-    """Output of ``simulate``; arrays have N = stored steps + 1 rows (row 0 = initial state).
+    """Output of ``simulate``; arrays have N = stored steps + 1 rows (row 0 = initial state; with
+    ``store_from`` after the start, N = stored steps and no initial row, see ``integrator`` rule 4).
 
     Attributes
     ----------
@@ -139,6 +140,8 @@ class SimulationResult:
     assembly: object = field(default=None, repr=False)
     reaction_kernel: object = field(default=None, repr=False)
     _reactions: dict | None = field(default=None, repr=False)
+    tracked_t: np.ndarray | None = field(default=None, repr=False)  # (K,) every step's time (``simulate(track=)``)
+    tracked: np.ndarray | None = field(default=None, repr=False)  # (K, k) the tracked coordinates at every step
 
     @property
     def success(self) -> bool:
@@ -157,7 +160,7 @@ class SimulationResult:
         return SimulationResult(
             t=self.t[rows], q=self.q[rows], v=self.v[rows], a=self.a[rows], lam=self.lam[rows], status=self.status,
             message=self.message, stats=self.stats, path=self.path, path_note=self.path_note, assembly=self.assembly,
-            reaction_kernel=self.reaction_kernel,
+            reaction_kernel=self.reaction_kernel, tracked_t=self.tracked_t, tracked=self.tracked,
         )
 
     def reaction(self, joint: str) -> JointReaction:
