@@ -5,10 +5,11 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 
 from backend.core.errors import ApiError, spec_error
-from backend.jobs.hashing import canonical_json, content_hash, normalised_options
+from backend.jobs.hashing import canonical_json, content_hash
 from backend.jobs.limits import Limits, over_limits
 from backend.jobs.store import JobRecord, JobStore, QueueFull
 from backend.schemas.jobs import JobCreate, JobLinks, JobPublic
+from engines.core.options import plain_options
 from engines.description.cranktrain import from_dict, to_dict
 from engines.description.errors import SpecError
 from engines.models import available_models, estimate_cost, model_options
@@ -50,7 +51,7 @@ def prepare(body: JobCreate, limits: Limits) -> Prepared:
         raise ApiError(422, f"{path}: {message}", [{"path": p, "message": m} for p, m in over])
     spec_dict = to_dict(spec)
     try:
-        options_norm = normalised_options(parsed, body.options)
+        options_norm = plain_options(parsed)  # every option, defaults filled in
         digest = content_hash(body.model, spec_dict, options_norm)
     except (TypeError, ValueError):
         digest = content_hash(body.model, spec_dict, body.options)

@@ -136,6 +136,19 @@ def drivetrain_scalars(spec: Cranktrain, model) -> dict:
     return out
 
 
+def chain_scalars(model, md, sections) -> dict:
+    """The chain's names, inertias and modes, as the frequency and sweep results report them."""
+    return {
+        "dof_names": list(model.names),
+        "element_names": list(model.names),
+        "section_names": [model.section_names[s] for s in sections],
+        "inertias_kgm2": model.inertia_kgm2.tolist(),
+        "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
+        "mode_shapes": md.mode_shapes.tolist(),
+        "damping_ratios": md.damping_ratios.tolist(),
+    }
+
+
 def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, progress=None) -> ModelResult:
     """Forced torsional response at ``spec.speed_rpm``; returns a :class:`~engines.core.results.ModelResult`."""
     options = options or FrequencyOptions()
@@ -169,14 +182,8 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         "harmonics": options.harmonics,
         "inertia_model": inertia_model,
         "static_moments": options.static_moments,
-        "dof_names": list(model.names),
-        "element_names": list(model.names),
-        "section_names": [model.section_names[s] for s in sec],
-        "inertias_kgm2": model.inertia_kgm2.tolist(),
-        "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
-        "mode_shapes": md.mode_shapes.tolist(),
+        **chain_scalars(model, md, sec),
         "damped_frequencies_hz": md.damped_frequencies_hz.tolist(),
-        "damping_ratios": md.damping_ratios.tolist(),
         "load_moment_nm": load,
         "shaft_acceleration_rad_s2": alpha,
         "section_moment_mean_nm": resp.section_moment[sec, 0, 0].real.tolist(),

@@ -48,7 +48,13 @@ from engines.kinetostatic.kinematics import slider_crank
 from engines.kinetostatic.model import shaft_grid_deg
 from engines.torsion.assembly import throw_moments
 from engines.torsion.chain import cycle_spectrum, equivalent_model, forced_response, load_moment_nm, modes, synthesise
-from engines.torsion.response import check_harmonics, drivetrain_scalars, order_of_harmonic, resolve_inertia_model
+from engines.torsion.response import (
+    chain_scalars,
+    check_harmonics,
+    drivetrain_scalars,
+    order_of_harmonic,
+    resolve_inertia_model,
+)
 
 MAX_SPEEDS = 100000  # Most speeds one sweep computes.
 PEAK_OVERSAMPLING = 4  # Synthesis points per harmonic (at least) for the peak-to-peak values.
@@ -215,13 +221,7 @@ def run_frequency_sweep(spec: Cranktrain, options: FrequencySweepOptions | None 
         "harmonics": h,
         "inertia_model": inertia_model,
         "static_moments": options.static_moments,
-        "dof_names": list(model.names),
-        "element_names": list(model.names),
-        "section_names": [model.section_names[s] for s in sec],
-        "inertias_kgm2": model.inertia_kgm2.tolist(),
-        "natural_frequencies_hz": md.natural_frequencies_hz.tolist(),
-        "mode_shapes": md.mode_shapes.tolist(),
-        "damping_ratios": md.damping_ratios.tolist(),
+        **chain_scalars(model, md, sec),
         "orders": orders,
         "critical_speeds": critical,
     }
