@@ -37,6 +37,12 @@ def inertia_model():
                      help="overrides frahme when given")
 
 
+def parametric():
+    return fd.boolean(False, label="Parametric terms",
+                      help="the varying slider-crank inertia and the gas moment at the vibrating crank angle"
+                           " (linear time-periodic, harmonic balance; exact mean inertia)")
+
+
 def static_moments():
     return fd.choice("include", choices=STATIC_MOMENTS, label="Static moments",
                      help="include the order-0 section moments, or exclude them (V-Engine)")

@@ -24,9 +24,12 @@ viscous damping. Section moments follow the frequency model's sign: ``T = k (phi
 load side, positive when the section transmits driving torque towards the load.
 
 Loss factors are hysteretic damping, which has no exact time-domain form: every section with a loss factor
-gets the equivalent viscous damping ``c = eta k / omega_ref`` at the chain's first natural frequency
-``omega_ref`` (the frequency model's default chain), exact for the mode that resonates there and stiffer
-(more damped) at higher frequencies (``LOSS_FACTOR_RULE``; the result says so).
+gets a viscous damper, fitted so that the chain's modes up to the highest excited frequency (``excited_hz``:
+the gas curve's harmonics at the nominal speed) keep the damping ratios the loss factors give them
+(:func:`engines.torsion.loss_factor.equivalent_dampers`; ``LOSS_FACTOR_RULE``, the result says so and gives
+the fitted modes). One viscous damper per section at the first natural frequency (``c = eta k / omega_1``)
+damps the second mode of the Mendes engine 2.7 times too much (its free-end section moments 7 % low at
+1800 rpm); the fit holds modes 1 and 2 within 2.5 %.
 
 Absolute dampers act on the vibration only, as in the frequency model: with a reference speed (the steady
 run: the nominal speed) a moment ``-d (w - w_ref)``, so a steady state has no drag ``d w``; without one (the
@@ -41,21 +44,23 @@ as they were.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from engines.core import dual_mass as dmf_curve
 from engines.description.cranktrain import Cranktrain
-from engines.description.errors import SpecError
 from engines.mbs import DeadbandSpring, Moment, RevoluteJoint, RigidBody, RotationalFriction, RotationalSpringDamper
+
+if TYPE_CHECKING:
+    from engines.torsion.loss_factor import EquivalentDampers
 
 SLIP_SPEED_RAD_S = 0.05  # Relative speed over which the DMF's Coulomb friction is smoothed (tanh).
 TINY_INERTIA_KGM2 = 1e-9  # Smallest inertia a body gets (its angle equation stays regular).
 SECONDARY, DRIVELINE, FLYWHEEL = "flywheel_secondary", "driveline", "flywheel"  # Body names of the chain.
-LOSS_FACTOR_RULE = ("equivalent viscous damping at the chain's first natural frequency: c = loss_factor * k /"
-                    " omega_ref (exact for that mode, more damping above it)")  # The MBS's loss factor.
+LOSS_FACTOR_RULE = ("viscous section dampers fitted to the modal damping ratios the loss factors give the modes up to"
+                    " the highest excited frequency (loss_factor_fitted_hz); modes above it more damped")  # MBS rule.
 
 
 @dataclass(frozen=True)
@@ -80,8 +85,9 @@ class Chain:
     deflection: dict  # body -> static deflection at the start [rad], crank 1 at 0
     absolute: tuple  # (body, d [Nm s/rad]) of every absolute damper
     load_body: str
-    loss_reference_hz: float  # the loss factor's reference frequency (0: no loss factor)
+    loss_reference_hz: float  # the chain's first natural frequency when it has loss factors (else 0)
     inertia: dict  # body -> inertia [kg m^2] of the bodies the chain adds (not the cranks)
+    loss_fit: EquivalentDampers | None = None  # the viscous dampers of the loss factors (None without)
 
     @property
     def section_names(self) -> list[str]:
@@ -132,13 +138,12 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
     from engines.gas.pressure import mean_gas_moment_nm  # noqa: PLC0415
     from engines.torsion.assembly import equivalent_model  # noqa: PLC0415 (the frequency model's chain)
     from engines.torsion.chain import modes  # noqa: PLC0415
+    from engines.torsion.loss_factor import equivalent_dampers  # noqa: PLC0415
 
-    if spec.shares_throws and spec.crankshaft.crank_inertias_kgm2 is not None:
-        raise SpecError("crankshaft.crank_inertias_kgm2", "the multibody model takes per-crank inertias only with one"
-                                                          " throw per cylinder")
     model = equivalent_model(spec, "crank_only")
     bodies = tuple(_body_of(spec, name) for name in model.names)
     reference_hz = float(modes(equivalent_model(spec)).natural_frequencies_hz[0]) if model.has_loss_factor else 0.0
+    fit = equivalent_dampers(equivalent_model(spec, "exact_mean"), excited_hz(spec)) if model.has_loss_factor else None
     sections = []
     for s in range(model.n_sections):
         a, b = (int(x) for x in model.section_ends[s])
@@ -148,7 +153,7 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
             k *= stiffness_factor
         c = float(model.relative_damping_nms_per_rad[s])
         if model.loss_factor[s]:
-            c += float(model.loss_factor[s]) * k / (2.0 * math.pi * reference_hz)
+            c += float(fit.damping_nms_per_rad[s]) * k / float(model.stiffness_nm_per_rad[s])
         sections.append(ChainSection(model.section_names[s], bodies[a], bodies[b], k, c, dmf))
     mean = np.zeros(model.n_dof)
     per_throw = np.zeros(spec.n_cranks)
@@ -174,7 +179,12 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
     order = [int(s) for s in model.output_sections]
     deflection = dict(zip(bodies, x.tolist(), strict=True))
     return Chain(tuple(model.names), bodies, tuple(sections[s] for s in order), deflection, tuple(absolute),
-                 load_body(spec), reference_hz, _inertias(spec))
+                 load_body(spec), reference_hz, _inertias(spec), fit)
+
+
+def excited_hz(spec: Cranktrain) -> float:
+    """The highest frequency the excitation carries at the nominal speed [Hz]: the gas curve's last harmonic."""
+    return spec.gas.harmonics * spec.speed_rpm / 60.0 * 360.0 / spec.cycle_deg
 
 
 def _section_force_name(section: ChainSection) -> str:
@@ -262,9 +272,13 @@ def chain_scalars(chain: Chain) -> tuple[dict, list[str]]:
     if chain.loss_reference_hz:
         scalars["loss_factor_model"] = LOSS_FACTOR_RULE
         scalars["loss_factor_reference_hz"] = chain.loss_reference_hz
-        warnings.append(f"loss factors are modelled as viscous damping c = loss_factor k / omega_ref at the first"
-                        f" natural frequency {chain.loss_reference_hz:.4g} Hz (hysteretic damping has no exact"
-                        " time-domain form): exact for that mode, more damping above it")
+        fit = chain.loss_fit
+        scalars["loss_factor_fitted_hz"] = fit.fitted_hz.tolist()
+        scalars["loss_factor_fit_error"] = fit.largest_ratio_error
+        modes_text = ", ".join(f"{f:.4g}" for f in fit.fitted_hz)
+        warnings.append(f"loss factors are modelled as viscous section dampers (hysteretic damping has no exact"
+                        f" time-domain form), fitted to the damping ratios of the modes at {modes_text} Hz (largest"
+                        f" error {100 * fit.largest_ratio_error:.2g} %); modes above them are more damped")
     if chain.dual_mass_section is not None:
         scalars["dual_mass_friction_slip_speed_rad_s"] = SLIP_SPEED_RAD_S
     return scalars, warnings

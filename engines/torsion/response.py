@@ -50,6 +50,8 @@ from engines.torsion.chain import (
     modes,
     synthesise,
 )
+from engines.torsion.periodic import RULE as PARAMETRIC_RULE
+from engines.torsion.periodic import periodic_response
 
 DOMINANT_COUNT = 5  # Orders reported per section in dominant_orders.
 BALANCE_TOL = 1e-4  # Relative unbalance of load and mean moments above which a warning is issued.
@@ -77,6 +79,8 @@ class FrequencyOptions:
     inertia_model : "frahme", "exact_mean" or "crank_only"; overrides ``frahme`` when given
     static_moments : "include" the order-0 section moments (default) or "exclude" them (V-Engine)
     step_deg : shaft-angle step of the excitation grid and of the synthesised series (must divide the cycle)
+    parametric : add the slider-crank's varying inertia and the gas moment at the vibrating crank angle (a linear
+        time-periodic model, :mod:`engines.torsion.periodic`); takes the exact mean inertia
     """
 
     harmonics: int = opt.harmonics()
@@ -84,14 +88,20 @@ class FrequencyOptions:
     inertia_model: str | None = opt.inertia_model()
     static_moments: str = opt.static_moments()
     step_deg: float = opt.step_deg()
+    parametric: bool = opt.parametric()
 
     def __post_init__(self):
         fd.validate(self)
-        resolve_inertia_model(self.frahme, self.inertia_model)
+        self.resolved_inertia_model  # noqa: B018 (checks the inertia options)
 
     @property
     def resolved_inertia_model(self) -> str:
-        return resolve_inertia_model(self.frahme, self.inertia_model)
+        if not self.parametric:
+            return resolve_inertia_model(self.frahme, self.inertia_model)
+        if self.inertia_model not in (None, "exact_mean"):
+            raise SpecError("options.inertia_model", f"parametric=true takes the slider-crank's exact inertia: give"
+                                                     f" 'exact_mean' or leave it out, not {self.inertia_model!r}")
+        return "exact_mean"
 
 
 def check_harmonics(harmonics: int, samples: int) -> None:
@@ -165,7 +175,14 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
     load = float(load_moment_nm(spec, eps[:, 0].real, spec.speed_rpm))
     cycle_omega = spec.omega_rad_s * order_of_harmonic(spec)
     include = options.static_moments == "include"
-    resp = forced_response(model, cycle_omega, eps, load, static_moments=include)
+    if options.parametric:
+        periodic = periodic_response(model, spec, shaft_deg, moments, eps, load, options.harmonics)
+        resp, correction = periodic.response, periodic.load_correction_nm
+        if not include:
+            for part in (resp.deflection, resp.twist, resp.section_moment):
+                part[..., 0] = 0.0
+    else:
+        resp, correction = forced_response(model, cycle_omega, eps, load, static_moments=include), 0.0
     md = modes(model)
 
     sec = model.output_sections
@@ -182,9 +199,10 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         "harmonics": options.harmonics,
         "inertia_model": inertia_model,
         "static_moments": options.static_moments,
+        "parametric": options.parametric,
         **chain_scalars(model, md, sec),
         "damped_frequencies_hz": md.damped_frequencies_hz.tolist(),
-        "load_moment_nm": load,
+        "load_moment_nm": load + correction,
         "shaft_acceleration_rad_s2": alpha,
         "section_moment_mean_nm": resp.section_moment[sec, 0, 0].real.tolist(),
         "section_moment_amplitude_nm": amplitude[sec].tolist(),
@@ -209,6 +227,9 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
                  for k in range(spec.n_cylinders)]
     warnings = [*model.notes, *unbalance_warning(load, float(eps[:, 0].real.sum()), alpha)]
     scalars.update(drivetrain_scalars(spec, model))
+    if options.parametric:
+        scalars["parametric_model"] = PARAMETRIC_RULE
+        scalars["parametric_load_correction_nm"] = correction
     if len(md.damping_ratios) != len(md.natural_frequencies_hz):
         warnings.append(f"{len(md.natural_frequencies_hz) - len(md.damping_ratios)} mode(s) are overdamped:"
                         " damping_ratios lists the oscillatory modes only")

@@ -1,14 +1,17 @@
 """The drivetrain of issue 14 in the cranktrain MBS, against routes that do not share its code.
 
 - Mendes et al. (2008) six-cylinder diesel: MBS (auto step) against the frequency-domain model at 1200 rpm,
-  1800 rpm and 2160 rpm (the frequency sweep's peak: the first mode, 216.6 Hz, excited by order 6). The two
-  models differ in physics the MBS has and the frequency model has not (the slider-crank's varying inertia, the
-  gas force at the vibrating crank angle) and in the loss factor: hysteretic per harmonic in the frequency
-  model, viscous at the first natural frequency in the MBS (``drivetrain.LOSS_FACTOR_RULE``). Measured
-  (ranges, peak-to-peak): crankshaft and flywheel sections within 2.6 % (1.2 % at the resonance), the
-  free-end sections within 7.3 %; pointwise on a common time base within 4.6 % and 9.8 % of the range.
-  With the frequency model's loss factor replaced by the same viscous damping the crankshaft sections agree
-  within 1.8 % (range) and 2.0 % (pointwise), the free end within 4 % (not explained yet).
+  1800 rpm and 2160 rpm (the frequency sweep's peak: the first mode, 216.6 Hz, excited by order 6).
+  The classic frequency model leaves out physics the MBS has: the slider-crank's varying inertia and the gas
+  moment at the vibrating crank angle. Against it the MBS was 2.6 % (crank sections) and 7.3 % (free end) off
+  in range; the difference is first order in the gas moment: with light pistons, the gas scaled to 5 % and the
+  same viscous dampers the two agree within 0.5 % of every crank section's range (test). The parametric frequency model
+  (``parametric=True``: those terms linearised, harmonic balance; checked against a shooting solution in
+  ``tests/engines/torsion/test_periodic.py``) is the same model as the MBS up to the loss factor: hysteretic
+  per harmonic there, fitted viscous section dampers in the MBS (``drivetrain.LOSS_FACTOR_RULE``). Measured
+  (ranges, peak-to-peak): crankshaft and flywheel sections within 0.57 %, the free-end sections within 2.3 %
+  (their ranges are a fifteenth of the crank sections'); pointwise on a common time base within 0.8 % and
+  3.2 % of the range.
 - Dual-mass flywheel: the twist-vs-moment loop of the arc spring lies on the one spring curve
   (:func:`engines.core.dual_mass.spring_moment_nm`) within the friction band, with both stages and the stop
   visited when the operating point sits near the breaks; and the arc spring's moment read off the
@@ -28,10 +31,13 @@ from engines.cranktrain_mbs.steady import run_mbs
 from engines.description.drivetrain import SpringStage
 from engines.presets import preset
 from engines.torsion.response import FrequencyOptions, run_frequency
+from tests.engines.mendes_cases import light_scaled, viscous_mendes
 
 MENDES_SPEEDS = (1200.0, 1800.0, 2160.0)  # 2160 rpm: the frequency sweep's peak (order 6 on mode 1)
-CRANK_RANGE, FREE_END_RANGE = 0.03, 0.08  # tolerances on the ranges (measured 2.6 %, 7.3 %)
-CRANK_POINTWISE, FREE_END_POINTWISE = 0.05, 0.11  # pointwise, of the range (measured 4.6 %, 9.8 %)
+CRANK_RANGE, FREE_END_RANGE = 0.01, 0.03  # tolerances on the ranges (measured 0.57 %, 2.3 %)
+CRANK_POINTWISE, FREE_END_POINTWISE = 0.012, 0.04  # pointwise, of the range (measured 0.8 %, 3.2 %)
+SETTLE_LINEAR = 6  # the flywheel shaft undamped: the first mode decays slower than with the loss factors
+LINEAR_LIMIT = 0.005  # light pistons, gas at 5 %: MBS against the classic model, of a crank section's range
 
 
 def _on_time_base(mbs, frequency, k):
@@ -48,7 +54,7 @@ def test_mendes_mbs_agrees_with_the_frequency_model(speed):
     spec = preset("mendes-2008-i6-diesel").with_changes(speed_rpm=speed)
     mbs = run_mbs(spec, MbsOptions(settle_cycles=2, error_estimate=False))
     assert mbs.ok, mbs.message
-    frequency = run_frequency(spec, FrequencyOptions(inertia_model="exact_mean", step_deg=0.5))
+    frequency = run_frequency(spec, FrequencyOptions(parametric=True, step_deg=0.5))
     assert mbs.scalars["section_names"] == frequency.scalars["section_names"]
     assert mbs.scalars["element_names"] == frequency.scalars["element_names"]
     assert mbs.scalars["loss_factor_reference_hz"] == pytest.approx(frequency.scalars["natural_frequencies_hz"][0],
@@ -61,6 +67,22 @@ def test_mendes_mbs_agrees_with_the_frequency_model(speed):
         assert abs(np.ptp(ours) / span - 1.0) < (FREE_END_RANGE if free_end else CRANK_RANGE), name
         assert np.abs(ours - theirs).max() < (FREE_END_POINTWISE if free_end else CRANK_POINTWISE) * span, name
         assert abs(ours.mean() - theirs.mean()) < 0.01 * span, name
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", MENDES_SPEEDS)
+def test_in_the_linear_limit_the_mbs_equals_the_classic_frequency_model(speed):
+    """Light pistons, 5 % of the gas pressure, loss factors as the same viscous dampers in both models: what
+    separates the MBS from the classic model is gone."""
+    spec = light_scaled(viscous_mendes(speed), 0.05)
+    mbs = run_mbs(spec, MbsOptions(settle_cycles=SETTLE_LINEAR, error_estimate=False))
+    assert mbs.ok, mbs.message
+    frequency = run_frequency(spec, FrequencyOptions(inertia_model="exact_mean", step_deg=0.5))
+    for k, name in enumerate(frequency.scalars["section_names"]):
+        if name in ("crank 6-gear train", "gear train-pulley"):
+            continue  # moments of a few Nm: their range is the damping's, not the model's (the test above)
+        ours, theirs = _on_time_base(mbs, frequency, k)
+        assert abs(np.ptp(ours) / np.ptp(theirs) - 1.0) < LINEAR_LIMIT, name
 
 
 def _dmf_near_the_breaks():
