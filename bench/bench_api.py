@@ -10,9 +10,12 @@ running" (goal below 20 ms):
 - concurrent: 50 jobs posted at once; POST latency, and per job the dispatcher pick-up (claim
   minus the later of its creation and the last time a worker slot freed) plus the process start.
 
-- submit to result (issue 17), idle warm server: a job POSTed, its status polled every 2 ms, its result
-  fetched; ``kinetostatic`` of thesis-4cyl-gas (goal below 50 ms) and ``mbs`` of thesis-2cyl-gas (goal: within
-  100 ms of the same solve in this process, measured in the same run).
+- submit to result (issue 17), idle warm server (between jobs the bench waits IDLE_S, so the spares are forked
+  and warm and the store's log is checkpointed, and it prints the machine's load): from the POST to the last
+  byte of the result, as two clients see it: one that waits for the end (``GET /api/jobs/{id}/result?wait=30``,
+  answered when the job finishes) and one that polls the status every 2 ms and then fetches the result;
+  ``kinetostatic`` of thesis-4cyl-gas (goal below 50 ms) and ``mbs`` of thesis-2cyl-gas (goal: within 100 ms of
+  the same solve in this process, measured in the same run). The goals are judged on the waiting client.
 - sweep through the API (issue 17): 16 MBS steady states of thesis-2cyl-gas (flywheel 0.5 .. 2 kg m^2) on a pool
   of 2 processes inside the job, against the same sweep run serially in this process (goal: 1.7x the
   throughput); then the same sweep through a server whose CRANKSIM_DASK_SCHEDULER names a LocalCluster of 2
@@ -43,7 +46,9 @@ TARGET_MS = 20.0  # Issue 7: API overhead per job, submit to running.
 IDLE_JOBS = 20  # Jobs of the idle measurement.
 FINAL = ("succeeded", "failed", "cancelled")
 LATENCY_JOBS = 15  # Jobs of each submit-to-result measurement.
-RESULT_POLL_S = 0.002  # Status poll period of the submit-to-result client.
+RESULT_POLL_S = 0.002  # Status poll period of the polling submit-to-result client.
+RESULT_WAIT_S = 30  # ``wait`` of the waiting client's result request.
+IDLE_S = 0.3  # Pause before each submit-to-result job: the server's spares refilled and warm, its log checkpointed.
 KINETOSTATIC_TARGET_MS = 50.0  # Issue 17: kinetostatic submit to result, idle warm server.
 MBS_EXTRA_TARGET_MS = 100.0  # Issue 17: mbs submit to result minus the same solve in this process.
 SWEEP_POINTS = 16  # Issue 17: MBS steady states of the API sweep.
@@ -142,26 +147,41 @@ def concurrent(client: httpx.Client, url: str, spec: dict, n: int) -> None:
     print("  " + summary("model run + result encoding", run))
 
 
-def submit_to_result(client: httpx.Client, body: dict) -> tuple[float, dict]:
-    """Seconds from the POST to the last byte of the result, and the finished job."""
+def submit_to_result(client: httpx.Client, body: dict, poll: bool = False) -> tuple[float, dict]:
+    """Seconds from the POST to the last byte of the result, and the finished job; ``poll``: the client polls the
+    status every RESULT_POLL_S, else it asks for the result with ``wait`` (answered when the job ends)."""
     started = time.perf_counter()
     job_id = client.post("/api/jobs", json=body).json()["id"]
-    while (job := client.get(f"/api/jobs/{job_id}").json())["status"] not in FINAL:
-        time.sleep(RESULT_POLL_S)
-    client.get(f"/api/jobs/{job_id}/result").raise_for_status()
-    return time.perf_counter() - started, job
+    if poll:
+        while client.get(f"/api/jobs/{job_id}").json()["status"] not in FINAL:
+            time.sleep(RESULT_POLL_S)
+        response = client.get(f"/api/jobs/{job_id}/result")
+    else:
+        while (response := client.get(f"/api/jobs/{job_id}/result", params={"wait": RESULT_WAIT_S})).status_code \
+                == 409 and client.get(f"/api/jobs/{job_id}").json()["status"] not in FINAL:
+            pass  # still running after RESULT_WAIT_S (a long sweep): ask again
+    response.raise_for_status()
+    elapsed = time.perf_counter() - started
+    return elapsed, client.get(f"/api/jobs/{job_id}").json()
 
 
 def latency(client: httpx.Client, model: str, spec: dict, options: dict | None = None,
-            count: int = LATENCY_JOBS) -> tuple[list[float], dict]:
-    out, job = [], {}
+            count: int = LATENCY_JOBS) -> tuple[dict[str, list[float]], dict]:
+    """Submit-to-result seconds of ``count`` jobs per client (``wait``, ``poll``, alternately), the last job."""
+    out, job = {"wait": [], "poll": []}, {}
     for k in range(count):
-        body = {"model": model, "spec": dict(spec, name=f"latency {k} {time.time()}"), "options": options or {}}
-        elapsed, job = submit_to_result(client, body)
-        assert job["status"] == "succeeded", job["message"]
-        out.append(elapsed)
-        time.sleep(0.2)  # idle between jobs: the spares are refilled
+        for client_kind in out:
+            body = {"model": model, "spec": dict(spec, name=f"latency {client_kind} {k} {time.time()}"),
+                    "options": options or {}}
+            time.sleep(IDLE_S)  # an idle server: spares refilled and warm, the store's log checkpointed
+            elapsed, job = submit_to_result(client, body, poll=client_kind == "poll")
+            assert job["status"] == "succeeded", job["message"]
+            out[client_kind].append(elapsed)
     return out, job
+
+
+def load() -> str:
+    return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def in_process(model: str, spec, count: int = 5) -> list[float]:
@@ -176,22 +196,26 @@ def in_process(model: str, spec, count: int = 5) -> list[float]:
 
 def submit_to_result_section(client: httpx.Client) -> None:
     spec4, spec2 = preset("thesis-4cyl-gas"), preset("thesis-2cyl-gas")
-    print("\nsubmit to result, idle warm server (POST, status polled every 2 ms, result fetched):")
+    print(f"\nsubmit to result, idle warm server ({IDLE_S:g} s idle before each job; {load()}):")
     kin, job = latency(client, "kinetostatic", to_dict(spec4))
-    kin_ms = statistics.median(kin) * 1e3
-    print("  " + summary("kinetostatic thesis-4cyl-gas", kin))
+    kin_ms = statistics.median(kin["wait"]) * 1e3
+    print("  " + summary("kinetostatic thesis-4cyl-gas, waiting", kin["wait"]))
+    print("  " + summary(f"  polling every {RESULT_POLL_S * 1e3:g} ms", kin["poll"]))
     print(f"    job timings (last): { {k: round(v * 1e3, 1) for k, v in job['timings'].items()} } ms")
     verdict = "meets" if kin_ms < KINETOSTATIC_TARGET_MS else "MISSES"
-    print(f"    median {verdict} the {KINETOSTATIC_TARGET_MS:g} ms goal")
-    solve, mbs = [], []
+    print(f"    median (waiting client) {verdict} the {KINETOSTATIC_TARGET_MS:g} ms goal; {load()}")
+    solve, mbs = [], {"wait": [], "poll": []}
     for _ in range(3):  # alternately, so that both see the same load of the machine
         solve += in_process("mbs", spec2, count=3)
-        mbs += latency(client, "mbs", to_dict(spec2), count=5)[0]
-    extra_ms = (statistics.median(mbs) - statistics.median(solve)) * 1e3
-    print("  " + summary("mbs thesis-2cyl-gas", mbs))
+        for kind, values in latency(client, "mbs", to_dict(spec2), count=3)[0].items():
+            mbs[kind] += values
+    extra_ms = (statistics.median(mbs["wait"]) - statistics.median(solve)) * 1e3
+    print("  " + summary("mbs thesis-2cyl-gas, waiting", mbs["wait"]))
+    print("  " + summary(f"  polling every {RESULT_POLL_S * 1e3:g} ms", mbs["poll"]))
     print("  " + summary("  the same solve in this process", solve))
-    print(f"    median submit to result minus median solve: {extra_ms:.1f} ms"
-          f" ({'meets' if extra_ms < MBS_EXTRA_TARGET_MS else 'MISSES'} the {MBS_EXTRA_TARGET_MS:g} ms goal)")
+    print(f"    median submit to result (waiting client) minus median solve: {extra_ms:.1f} ms"
+          f" ({'meets' if extra_ms < MBS_EXTRA_TARGET_MS else 'MISSES'} the {MBS_EXTRA_TARGET_MS:g} ms goal);"
+          f" polling client: {(statistics.median(mbs['poll']) - statistics.median(solve)) * 1e3:.1f} ms; {load()}")
 
 
 def _solve(_=None) -> float:

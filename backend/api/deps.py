@@ -1,4 +1,7 @@
-"""Dependencies of the routes: settings, the job store and runner, the optional bearer token."""
+"""Dependencies of the routes: settings, the job store and runner, the optional bearer token.
+
+All are ``async def``: none blocks, and FastAPI runs a plain ``def`` dependency in its thread pool, a thread
+hop per dependency and request (a millisecond or more while the dispatcher thread holds the GIL)."""
 
 import secrets
 from typing import Annotated
@@ -14,25 +17,25 @@ from backend.jobs.store import JobStore
 bearer = HTTPBearer(auto_error=False, description="required when CRANKSIM_API_TOKEN is set")
 
 
-def get_settings(request: Request) -> Settings:
+async def get_settings(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def get_store(request: Request) -> JobStore:
+async def get_store(request: Request) -> JobStore:
     store = getattr(request.app.state, "store", None)
     if store is None:
         raise ApiError(503, "the job store is not running (the app was started without its lifespan)")
     return store
 
 
-def get_runner(request: Request) -> JobRunner:
+async def get_runner(request: Request) -> JobRunner:
     runner = getattr(request.app.state, "runner", None)
     if runner is None:
         raise ApiError(503, "the job runner is not running (the app was started without its lifespan)")
     return runner
 
 
-def require_token(
+async def require_token(
     request: Request, credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]
 ) -> None:
     """401 unless the bearer token matches CRANKSIM_API_TOKEN (no check when it is unset)."""

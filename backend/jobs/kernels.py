@@ -7,7 +7,7 @@
   server) and goes on at once, so other jobs are not held up. An MBS job in the meantime waits for that
   compilation, then loads the result, and says so in its progress message (:func:`prepare_kernels`:
   ``COMPILING_MESSAGE`` with the seconds so far). Once it is done, every spare worker loads the kernels while
-  it waits for a task (:func:`load_if_cached`), so later jobs find them loaded.
+  it waits for a task (:func:`load_while_waiting`), so later jobs find them loaded.
 """
 
 import os
@@ -23,6 +23,7 @@ from engines.mbs.integrator import numba_available
 KERNEL_MODELS = ("mbs", "mbs-runup", "compare")  # Models (also as the model of a sweep) that run the numba kernels.
 COMPILE_TICK_S = 1.0  # Period of the progress message while the kernels compile.
 WATCH_S = 0.5  # Period of the background compilation's check that the server is still there.
+WAITING_CHECK_S = 0.5  # Period of a cold spare's check whether the kernels have been compiled meanwhile.
 
 
 def needs_kernels(task: dict) -> bool:
@@ -37,6 +38,15 @@ def load_if_cached() -> None:
     """In a spare worker of a forkserver that started cold: load the kernels if they have been compiled since."""
     if not is_warm() and numba_available() and kernels_cached():
         warm()
+
+
+def load_while_waiting(conn, period: float = WAITING_CHECK_S) -> None:
+    """In a spare without the kernels: until a task arrives on ``conn``, load them as soon as they are compiled
+    (checked every ``period`` s), so a spare forked during the compilation does not hand its job the loading."""
+    while numba_available() and not is_warm():
+        load_if_cached()
+        if is_warm() or conn.poll(period):
+            return
 
 
 def prepare_kernels(send) -> None:

@@ -15,6 +15,8 @@
 - The forkserver imports the code this server runs, never a ``backend`` or ``engines`` in the working directory
   (:func:`forkserver_environment`), and holds the numba kernels when numba's cache has them
   (:mod:`backend.jobs.preload`).
+- The store's write-ahead log is checkpointed while no job runs (CHECKPOINT_IDLE_S after the last result), or
+  while jobs run once it passes ``WAL_CHECKPOINT_BYTES``: never inside the commit of a job's result.
 - Each worker runs under ``CRANKSIM_MAX_JOB_MEMORY_MB``; after each stored result the data directory is
   held under ``CRANKSIM_MAX_DATA_MB`` (the oldest finished results are dropped first).
 """
@@ -32,7 +34,7 @@ from pathlib import Path
 
 import backend
 from backend.jobs import lifeline
-from backend.jobs.store import JobRecord, JobStore
+from backend.jobs.store import WAL_CHECKPOINT_BYTES, JobRecord, JobStore
 
 log = logging.getLogger("cranksim.jobs")
 
@@ -43,6 +45,8 @@ PROGRESS_WRITE_S = 0.25  # Shortest time between two progress writes of one job.
 KILL_AFTER_S = 2.0  # Time after SIGTERM before SIGKILL.
 PRUNE_EVERY_S = 600.0  # Time between two prunings of old jobs.
 MAX_SPARES = 4  # Most worker processes kept ready for the next jobs (at most WORKERS).
+CHECKPOINT_IDLE_S = 0.1  # Idle time after the last stored result before the store's log is checkpointed.
+REFILL_IDLE_S = 0.05  # Idle time after the last job before more spares are forked while one is still ready.
 
 
 @dataclass
@@ -106,6 +110,8 @@ class JobRunner:
         self._stopping = False
         self._thread: threading.Thread | None = None
         self._last_prune = 0.0
+        self._last_write: float | None = None  # When the last result was stored and not yet checkpointed.
+        self._last_busy = 0.0  # When a job last ran.
 
     # -- called from request handlers ------------------------------------------------------
 
@@ -179,7 +185,14 @@ class JobRunner:
         waitables = [self._wake_r]
         for run in self.running.values():
             waitables += [run.conn, run.process.sentinel]
-        ready = connection.wait(waitables, timeout=POLL_S)
+        timeout = POLL_S
+        if not self.running:  # the next spare, the checkpoint: due when idle for a while
+            now = time.monotonic()
+            if len(self.spares) < min(MAX_SPARES, self.workers):
+                timeout = min(timeout, max(self._last_busy + REFILL_IDLE_S - now, 0.0))
+            if self._last_write is not None:
+                timeout = min(timeout, max(self._last_write + CHECKPOINT_IDLE_S - now, 0.0))
+        ready = connection.wait(waitables, timeout=timeout)
         if self._wake_r in ready:
             try:
                 os.read(self._wake_r, 4096)
@@ -194,8 +207,18 @@ class JobRunner:
         self._enforce_limits()
         self._flush_progress()
         self._refill_spares()
+        self._checkpoint()
         if time.monotonic() - self._last_prune > PRUNE_EVERY_S:
             self._prune()
+
+    def _checkpoint(self) -> None:
+        """Checkpoint the store's log once no job has run for CHECKPOINT_IDLE_S, or when it is long."""
+        if self._last_write is None:
+            return
+        idle = not self.running and time.monotonic() - self._last_write >= CHECKPOINT_IDLE_S
+        if idle or self.store.wal_bytes() > WAL_CHECKPOINT_BYTES:
+            self.store.checkpoint()
+            self._last_write = None
 
     def _fill(self) -> None:
         while not self._stopping and len(self.running) < self.workers:
@@ -204,12 +227,14 @@ class JobRunner:
                 return
             self._launch(job)
 
-    def _new_spare(self) -> Spare:
+    def _new_spare(self, warm: bool = False) -> Spare:
+        """A started worker process; ``warm``: it warms itself before it takes a task (a spare forked ahead)."""
         from backend.jobs.worker import run_job
 
         parent_conn, child_conn = self.ctx.Pipe(duplex=True)
         flag = self.ctx.RawValue("b", 0)
-        process = self.ctx.Process(target=run_job, args=(child_conn, flag), name="cranksim-worker", daemon=True)
+        process = self.ctx.Process(target=run_job, args=(child_conn, flag, warm), name="cranksim-worker",
+                                   daemon=True)
         try:
             process.start()
         finally:
@@ -217,11 +242,21 @@ class JobRunner:
         return Spare(process, parent_conn, flag)
 
     def _refill_spares(self) -> None:
-        """Keep worker processes ready; one fork per dispatcher step so messages are not held up."""
+        """Keep worker processes ready; one fork per dispatcher step so messages are not held up.
+
+        While a spare is left, the others are forked only once no job has run for REFILL_IDLE_S: a fork of the
+        forkserver (its page tables copied, the new process's start) takes the cores from a running job and the
+        request fetching its result."""
         self.spares = [s for s in self.spares if s.process.is_alive()]
+        now = time.monotonic()
+        if self.running:
+            self._last_busy = now
+        if self.spares and now - self._last_busy < REFILL_IDLE_S:
+            return
         if not self._stopping and len(self.spares) < min(MAX_SPARES, self.workers):
             try:
-                self.spares.append(self._new_spare())
+                # warm only while idle: under load the next job takes it at once and must not wait for its warm-up
+                self.spares.append(self._new_spare(warm=not self.running))
             except Exception:
                 log.exception("cannot start a worker process")
 
@@ -276,6 +311,7 @@ class JobRunner:
         if status == "cancelled" and not message:
             message = "cancelled by request"
         self.store.finish(job_id, status, message, blob, self._timings(run, timings))
+        self._last_write = time.monotonic()
         run.process.join(timeout=5)
         self._forget(job_id, run)
         if blob is not None:

@@ -1,4 +1,4 @@
-"""The durable job store: one SQLite table in WAL mode, results as zlib-compressed JSON.
+"""The durable job store: one SQLite table in WAL mode, results as their JSON (zlib-compressed when very large).
 
 A job moves ``queued -> running -> succeeded | failed | cancelled``; ``cancelled`` can also follow
 ``queued`` directly. Every change goes through this class (one connection, one lock), so the
@@ -9,6 +9,12 @@ the starts), and marked failed "interrupted by restart" if it was interrupted be
 Bounds: :meth:`JobStore.create` refuses a job beyond ``max_queued`` queued ones (:class:`QueueFull`); a
 cancelled job keeps no result; :meth:`JobStore.enforce_quota` drops the results of the oldest finished
 jobs while the live database is over its quota (SQLite reuses the freed pages; the file does not shrink).
+
+The write-ahead log is checkpointed by :meth:`JobStore.checkpoint` (the dispatcher calls it while no job runs, or
+once the log passes WAL_CHECKPOINT_BYTES), not by SQLite's automatic checkpoint in the middle of a job's commit.
+
+Completion is notified, not only polled: :meth:`JobStore.watch` registers a callback that runs (in the thread
+that finished or cancelled the job) once the job is final, so a waiting request answers at once.
 """
 
 import json
@@ -16,6 +22,8 @@ import sqlite3
 import threading
 import time
 import uuid
+import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -54,6 +62,13 @@ CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, seq);
 COLUMNS = ("id, model, spec, options, hash, status, progress, message, created_at, started_at, finished_at,"
            " timings, attempts, worker_pid, reused_from, (result IS NOT NULL OR reused_from IS NOT NULL)")
 FINISHED = "status IN ('succeeded','failed','cancelled')"  # SQL condition of a finished job.
+WAL_CHECKPOINT_BYTES = 64 * 2**20  # Write-ahead log length that calls for a checkpoint even while jobs run.
+ZLIB_HEADER = 0x78  # First byte of a zlib stream; a stored result's JSON starts with "{".
+
+
+def result_text(blob: bytes) -> bytes:
+    """The JSON of a stored result: the blob itself, or inflated if it was stored compressed (any older result)."""
+    return zlib.decompress(blob) if blob[:1] == bytes([ZLIB_HEADER]) else blob
 
 
 @dataclass
@@ -107,16 +122,67 @@ class JobStore:
         self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None, timeout=10.0)
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
+        # SQLite's automatic checkpoint runs inside the commit that passes 1000 pages: every other 2 MB result
+        # would wait ~10 ms for it (the copy into the database and its fsync); checkpoint() does it off that path
+        self._db.execute("PRAGMA wal_autocheckpoint=0")
+        self._db.execute(f"PRAGMA journal_size_limit={WAL_CHECKPOINT_BYTES}")
         self._db.executescript(SCHEMA)
         self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+        self._watchers: dict[str, list[Callable[[], None]]] = {}
+        self._checkpointer: sqlite3.Connection | None = None
 
     def close(self) -> None:
         with self._lock:
+            if self._checkpointer is not None:
+                self._checkpointer.close()
             self._db.close()
+
+    def wal_bytes(self) -> int:
+        """Length of the write-ahead log file (0 if there is none)."""
+        wal = self.path.with_name(self.path.name + "-wal")
+        try:
+            return wal.stat().st_size
+        except FileNotFoundError:
+            return 0
+
+    def checkpoint(self) -> None:
+        """Copy the write-ahead log into the database (a passive checkpoint) on a connection of its own, so
+        requests reading and writing through the store's connection are not held up meanwhile.
+
+        One thread at a time (the dispatcher's)."""
+        if self._checkpointer is None:
+            self._checkpointer = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None,
+                                                 timeout=10.0)
+        self._checkpointer.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
 
     def _one(self, sql: str, args=()) -> JobRecord | None:
         row = self._db.execute(sql, args).fetchone()
         return JobRecord.from_row(row) if row else None
+
+    # -- completion ------------------------------------------------------------------------------
+
+    def watch(self, job_id: str, callback: Callable[[], None]) -> None:
+        """Run ``callback()`` once job ``job_id`` becomes final by :meth:`finish` or :meth:`cancel` (from the
+        thread doing so; it must be quick and not call the store). Check the job after registering: one that
+        was final already is not notified. :meth:`unwatch` when done waiting."""
+        with self._lock:
+            self._watchers.setdefault(job_id, []).append(callback)
+
+    def unwatch(self, job_id: str, callback: Callable[[], None]) -> None:
+        with self._lock:
+            callbacks = self._watchers.get(job_id, [])
+            if callback in callbacks:
+                callbacks.remove(callback)
+            if not callbacks:
+                self._watchers.pop(job_id, None)
+
+    def _notify(self, job_id: str) -> None:
+        """Under the lock: the job became final."""
+        for callback in self._watchers.pop(job_id, []):
+            try:
+                callback()
+            except Exception:  # noqa: BLE001 - a waiter gone (its event loop closed) must not fail the job
+                pass
 
     # -- creating and reading ------------------------------------------------------------------
 
@@ -167,7 +233,7 @@ class JobStore:
         return [JobRecord.from_row(r) for r in rows], count
 
     def result(self, job_id: str) -> bytes | None:
-        """The compressed result JSON, or None."""
+        """The stored result (:func:`result_text` gives its JSON), or None."""
         with self._lock:
             row = self._db.execute("SELECT COALESCE(j.result, src.result) FROM jobs j LEFT JOIN jobs src"
                                    " ON src.id = j.reused_from WHERE j.id=?", (job_id,)).fetchone()
@@ -215,6 +281,8 @@ class JobStore:
                 "UPDATE jobs SET status=?, message=?, result=?, timings=?, finished_at=?,"
                 " progress=CASE WHEN ?='succeeded' THEN 1 ELSE progress END WHERE id=? AND status='running'",
                 (status, message, result, json.dumps(timings or {}), time.time(), status, job_id))
+            if cur.rowcount == 1:
+                self._notify(job_id)
             return cur.rowcount == 1
 
     def cancel(self, job_id: str) -> tuple[str, JobRecord] | None:
@@ -226,6 +294,7 @@ class JobStore:
             if not before.final:
                 self._db.execute("UPDATE jobs SET status='cancelled', message='cancelled by request', finished_at=?"
                                  " WHERE id=?", (time.time(), job_id))
+                self._notify(job_id)
             return before.status, self._one(f"SELECT {COLUMNS} FROM jobs WHERE id=?", (job_id,))
 
     def requeue(self, job_id: str, message: str) -> None:
@@ -254,8 +323,7 @@ class JobStore:
             pages = self._db.execute("PRAGMA page_count").fetchone()[0]
             free = self._db.execute("PRAGMA freelist_count").fetchone()[0]
             size = self._db.execute("PRAGMA page_size").fetchone()[0]
-        wal = self.path.with_name(self.path.name + "-wal")
-        return (pages - free) * size + (wal.stat().st_size if wal.exists() else 0)
+        return (pages - free) * size + self.wal_bytes()
 
     def enforce_quota(self, max_bytes: int) -> int:
         """Drop the results of the oldest finished jobs while :meth:`used_bytes` exceeds ``max_bytes`` (0: no

@@ -8,7 +8,7 @@ empty when the server started) waits for their compilation and says so in its pr
 (:mod:`backend.jobs.kernels`). A sweep fans its points out over a pool of processes
 forked from the worker (:func:`allow_children`); they die with it. Messages to the dispatcher over a pipe:
 ``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
-compressed_result_or_None, timings)``. The progress callback returns False (cooperative
+stored_result_or_None, timings)`` (:func:`encode_result`). The progress callback returns False (cooperative
 cancellation) once the dispatcher raises the shared cancel flag. A worker ends with the server however
 it ends (:mod:`backend.jobs.lifeline`), and runs its job under an OS memory limit (``max_memory_mb``):
 an allocation past it fails the job with a message, not the host.
@@ -24,7 +24,7 @@ import time
 import traceback
 import zlib
 
-from backend.jobs.kernels import load_if_cached, needs_kernels, prepare_kernels
+from backend.jobs.kernels import load_while_waiting, needs_kernels, prepare_kernels
 from backend.jobs.lifeline import die_with_parent, guard_worker
 from engines.description.cranktrain import from_dict
 from engines.description.errors import SpecError
@@ -39,7 +39,8 @@ except ImportError:  # pragma: no cover - exercised by the test of the fallback
 
 PROGRESS_INTERVAL_S = 0.1  # Shortest time between two progress messages.
 MESSAGE_CHARS = 500  # Longest progress or failure message kept.
-ZLIB_LEVEL = 1  # Compression level of stored results (6 costs 5x the time for 10 % less).
+ZLIB_LEVEL = 1  # Compression level of the stored results that are compressed (6 costs 5x the time for 10 % less).
+COMPRESS_ABOVE_BYTES = 16 * 2**20  # Results with longer JSON are stored zlib-compressed, shorter ones as they are.
 WARM_MODELS = ("kinetostatic",)  # Models run once in the forkserver, which pays their first-call costs.
 WARM_PRESET = "thesis-4cyl-gas"  # The description of those runs.
 SWEEP_START_METHOD = "fork"  # A sweep's pool: forks of this worker, which holds the engines and the kernels.
@@ -58,18 +59,30 @@ def _finite(value):
     return value
 
 
-def encode_result(result: dict) -> bytes:
-    """Compressed JSON of a result dict; never NaN in the text (orjson writes null for it, as ``_finite`` does)."""
+def result_json(result: dict) -> bytes:
+    """Compact JSON of a result dict; never NaN in the text (orjson writes null for it, as ``_finite`` does)."""
     if orjson is not None:
         try:
-            return zlib.compress(orjson.dumps(result, option=orjson.OPT_SERIALIZE_NUMPY), ZLIB_LEVEL)
+            return orjson.dumps(result, option=orjson.OPT_SERIALIZE_NUMPY)
         except TypeError:  # e.g. an integer beyond 64 bits: the standard library's encoder takes it
             pass
     try:
         text = json.dumps(result, allow_nan=False, separators=(",", ":"))
     except ValueError:
         text = json.dumps(_finite(result), allow_nan=False, separators=(",", ":"))
-    return zlib.compress(text.encode(), ZLIB_LEVEL)
+    return text.encode()
+
+
+def encode_result(result: dict) -> bytes:
+    """The stored form of a result: its JSON as served, zlib-compressed only beyond COMPRESS_ABOVE_BYTES.
+
+    Compression halves a result's JSON (numbers compress about 2:1) at about 9 ms per MB, more than the
+    rest of a kinetostatic job; the GET of a compressed result also pays about 4 ms per MB to inflate it.
+    So results of interactive size are stored as the bytes the GET sends, and only very large ones (runs of
+    seconds, where it is a small share) are compressed to bound the data directory.
+    :func:`backend.jobs.store.result_text` reads both forms."""
+    text = result_json(result)
+    return zlib.compress(text, ZLIB_LEVEL) if len(text) > COMPRESS_ABOVE_BYTES else text
 
 
 def warm_models() -> None:
@@ -106,14 +119,29 @@ def memory_message(max_mb: float) -> str:
     return f"exceeded the memory limit of {max_mb:g} MB (CRANKSIM_MAX_JOB_MEMORY_MB)"
 
 
-def run_job(conn, cancel_flag) -> None:
+def warm_spare() -> None:
+    """In a spare waiting for its task: run the cheap models once more, here.
+
+    A forked process pays for the first touch of every page (copies of the forkserver's pages it writes to,
+    fresh heap pages): about 5 ms of a kinetostatic job's 10 ms in the worker. Paid while the server is idle,
+    it is not paid by the job."""
+    try:
+        warm_models()
+    except Exception:  # noqa: BLE001 - a failed warm-up costs speed, never the spare
+        traceback.print_exc(file=sys.stderr)
+
+
+def run_job(conn, cancel_flag, warm: bool = False) -> None:
     """Wait for one task (``model``, ``spec``, ``options``, ``test_models``) on ``conn``, run it, report, exit.
 
-    The process is started before there is a job for it (a spare), so a job starts without a fork.
-    End of file or None on ``conn`` means no job: the process just exits.
+    The process is started before there is a job for it (a spare), so a job starts without a fork; with
+    ``warm`` it warms itself first (:func:`warm_spare`). End of file or None on ``conn`` means no job: the
+    process just exits.
     """
     die_with_parent()  # the forkserver's death (it dies with the server) ends this process too
-    load_if_cached()  # the forkserver started before the kernels were compiled: load them before a job needs them
+    if warm:
+        warm_spare()
+    load_while_waiting(conn)  # the forkserver started before the kernels were compiled: load them before a job
     try:
         task = conn.recv()
     except (EOFError, OSError):

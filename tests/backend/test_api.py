@@ -144,6 +144,38 @@ def test_404_409(client, spec):
     assert "cancelled" in body["detail"]
 
 
+def test_wait_answers_once_the_job_is_final(client, spec):
+    """``?wait=S`` on the status and on the result: the answer comes when the job ends (notified by the store,
+    no polling), or after S seconds with the job as it is; a cancellation ends a wait too."""
+    import threading
+
+    created = submit(client, spec, SLEEP, {"duration_s": 0.3})
+    job = client.get(created["links"]["self"], params={"wait": 20}).json()
+    assert job["status"] == "succeeded" and job["progress"] == 1.0  # the sleep was 0.3 s, the wait up to 20
+    created = submit(client, dict(spec, name="result wait"), SLEEP, {"duration_s": 0.3})
+    r = client.get(created["links"]["result"], params={"wait": 20})
+    assert r.status_code == 200 and r.json()["scalars"]["slept_s"] >= 0.3
+    plain = submit(client, spec)  # a kinetostatic job: the stored JSON is served as it is
+    r = client.get(plain["links"]["result"], params={"wait": 20})
+    assert r.status_code == 200 and r.headers["content-type"] == "application/json"
+    assert r.json()["model"] == "kinetostatic" and int(r.headers["content-length"]) == len(r.content)
+    long = submit(client, dict(spec, name="long"), SLEEP, {"duration_s": 30})
+    job = client.get(long["links"]["self"], params={"wait": 0.2}).json()
+    assert job["status"] in ("queued", "running")  # the wait ran out first
+    assert_error_shape(client.get(long["links"]["result"], params={"wait": 0.2}), 409, "not_ready")
+    answers = []
+    waiter = threading.Thread(target=lambda: answers.append(client.get(long["links"]["self"], params={"wait": 20})))
+    waiter.start()
+    wait_for(client, long["id"], ("running",))
+    client.delete(long["links"]["self"])
+    waiter.join(20)
+    assert answers and answers[0].json()["status"] == "cancelled"
+    for bad in ("-1", "31", "nan", "soon"):
+        body = assert_error_shape(client.get(long["links"]["self"], params={"wait": bad}), 422)
+        assert body["fields"][0]["path"].endswith("wait"), body
+    assert_error_shape(client.get("/api/jobs/nope", params={"wait": 1}), 404)
+
+
 def test_413_body_too_large(make_client, spec):
     client = make_client(MAX_BODY_BYTES=4096)
     spec["name"] = "x" * 5000

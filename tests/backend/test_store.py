@@ -1,9 +1,10 @@
 """The job store on its own: life cycle, restart recovery, reuse, pruning."""
 
+import json
 import time
 import zlib
 
-from backend.jobs.store import INTERRUPTED, REQUEUED, JobStore
+from backend.jobs.store import INTERRUPTED, REQUEUED, JobStore, result_text
 
 
 def new(store: JobStore, h: str = "h") -> str:
@@ -95,3 +96,57 @@ def test_prune_keeps_the_result_of_a_job_that_reuses_a_pruned_one(tmp_path):
     job = store.get(reused.id)
     assert job.has_result and job.reused_from == source
     assert zlib.decompress(store.result(reused.id)) == b'{"x": 2}'
+
+
+def test_results_are_read_as_stored_or_inflated(tmp_path):
+    """A result stored as its JSON is read back as it is; a zlib-compressed one (the form of older stores and of
+    very large results) is inflated to the same text; the worker compresses only beyond COMPRESS_ABOVE_BYTES."""
+    from backend.jobs.worker import COMPRESS_ABOVE_BYTES, encode_result
+
+    text = b'{"model":"kinetostatic","scalars":{"x":1.5}}'
+    assert result_text(text) == text
+    assert result_text(zlib.compress(text, 1)) == text and result_text(zlib.compress(text, 9)) == text
+    small = {"series": {"x": [0.1] * 1000}}
+    assert encode_result(small) == json.dumps(small, separators=(",", ":")).encode()
+    large = {"series": {"x": [0.1] * (COMPRESS_ABOVE_BYTES // 4 + 1)}}  # ",0.1" per value
+    blob = encode_result(large)
+    assert blob[:1] != b"{" and len(blob) < COMPRESS_ABOVE_BYTES
+    assert json.loads(result_text(blob)) == large
+
+
+def test_watchers_are_told_when_a_job_becomes_final(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    finished, cancelled, requeued, unwatched = new(store), new(store), new(store), new(store)
+    calls = []
+    for job_id in (finished, cancelled, requeued, unwatched):
+        store.watch(job_id, lambda job_id=job_id: calls.append(job_id))
+    store.unwatch(unwatched, store._watchers[unwatched][0])
+    for _ in range(4):
+        store.claim_next()
+    store.requeue(requeued, "stopped")  # not final: no call
+    assert calls == []
+    assert not store.finish("no such job", "succeeded", "")
+    store.finish(finished, "succeeded", "", b"{}")
+    store.cancel(cancelled)
+    store.cancel(cancelled)  # already final: no second call
+    store.finish(unwatched, "failed", "x")
+    assert calls == [finished, cancelled]
+    assert store._watchers == {requeued: store._watchers[requeued]}  # told watchers are dropped
+    store.watch(finished, lambda: calls.append("late"))  # final already: the caller checks, nothing calls it
+    store.finish(finished, "failed", "late")
+    assert calls == [finished, cancelled]
+
+
+def test_the_log_is_checkpointed_on_request_not_inside_a_commit(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite")
+    assert store._db.execute("PRAGMA wal_autocheckpoint").fetchone()[0] == 0
+    blob = b"{" + b"0" * (8 * 2**20) + b"}"  # 2000 pages: SQLite's own checkpoint would run at 1000
+    for _ in range(2):
+        job_id = new(store)
+        store.claim_next()
+        store.finish(job_id, "succeeded", "", blob)
+    database = tmp_path / "jobs.sqlite"
+    assert store.wal_bytes() > 2 * len(blob) and database.stat().st_size < len(blob)  # both only in the log
+    store.checkpoint()
+    assert database.stat().st_size > 2 * len(blob)  # copied into the database
+    assert result_text(store.result(job_id)) == blob

@@ -1,14 +1,19 @@
+"""The job routes. A client learns of a job's end by polling its status or, with ``wait``, by one request that
+answers as soon as the job is final (the store notifies it, :meth:`JobStore.watch`): ``GET /api/jobs/{id}?wait=S``
+and ``GET /api/jobs/{id}/result?wait=S`` hold the request up to S seconds (at most MAX_WAIT_S) and no thread."""
+
+import asyncio
 import json
-import zlib
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Query, Response
 from fastapi.responses import HTMLResponse
+from starlette.concurrency import run_in_threadpool
 
 from backend.api.deps import RunnerDep, SettingsDep, StoreDep
 from backend.core.errors import ApiError
 from backend.export import result_csv
-from backend.jobs.store import JobRecord, JobStore
+from backend.jobs.store import JobRecord, JobStore, result_text
 from backend.jobs.submit import links, prepare, public, submit
 from backend.report import render_report
 from backend.schemas.errors import responses
@@ -16,6 +21,9 @@ from backend.schemas.jobs import JobCreate, JobCreated, JobPublic, JobsPublic, R
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 MAX_OFFSET = 2**62  # Larger offsets than SQLite's integers hold are refused.
+MAX_WAIT_S = 30.0  # Longest wait a status or result request may ask for.
+WaitQuery = Annotated[float, Query(ge=0, le=MAX_WAIT_S, description="seconds to wait for the job to be final"
+                                                                    " (succeeded, failed or cancelled); 0: answer now")]
 
 
 def _job(store: JobStore, job_id: str) -> JobRecord:
@@ -43,10 +51,35 @@ def list_jobs(store: StoreDep, limit: Annotated[int, Query(ge=1, le=1000)] = 50,
     return JobsPublic(data=[public(j) for j in jobs], count=count)
 
 
-@router.get("/{job_id}", response_model=JobPublic, responses=responses(404))
-def get_job(job_id: str, store: StoreDep):
-    """Status, progress, message, times of one job."""
-    return public(_job(store, job_id))
+async def _final_job(store: JobStore, job_id: str, wait_s: float) -> JobRecord:
+    """The job (404 if unknown) once it is final or ``wait_s`` has passed, whichever comes first."""
+    job = await run_in_threadpool(_job, store, job_id)
+    if job.final or wait_s <= 0:
+        return job
+    loop = asyncio.get_running_loop()
+    done = asyncio.Event()
+
+    def notify() -> None:  # in the thread that finished the job
+        loop.call_soon_threadsafe(done.set)
+
+    store.watch(job_id, notify)
+    try:
+        job = await run_in_threadpool(_job, store, job_id)  # it may have ended before the watch was set
+        if not job.final:
+            try:
+                await asyncio.wait_for(done.wait(), wait_s)
+            except TimeoutError:
+                pass
+            job = await run_in_threadpool(_job, store, job_id)
+    finally:
+        store.unwatch(job_id, notify)
+    return job
+
+
+@router.get("/{job_id}", response_model=JobPublic, responses=responses(404, 422))
+async def get_job(job_id: str, store: StoreDep, wait: WaitQuery = 0.0):
+    """Status, progress, message, times of one job; with ``wait``, as soon as it is final (or after ``wait`` s)."""
+    return public(await _final_job(store, job_id, wait))
 
 
 def _result_text(store: JobStore, job: JobRecord) -> bytes:
@@ -56,17 +89,20 @@ def _result_text(store: JobStore, job: JobRecord) -> bytes:
     blob = store.result(job.id) if job.has_result else None
     if blob is None:
         raise ApiError(409, f"job {job.id} {job.status} without a result: {job.message}", code="no_result")
-    return zlib.decompress(blob)
+    return result_text(blob)
 
 
 @router.get("/{job_id}/result", response_model=ResultPublic,
             responses={**responses(404, 409, 422), 200: {"content": {"text/csv": {}}}})
-def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "json"):  # noqa: A002
-    """The result JSON (the CLI's contract), or its series as CSV; 409 while there is no result."""
-    job = _job(store, job_id)
-    text = _result_text(store, job)
+async def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "json",  # noqa: A002
+                     wait: WaitQuery = 0.0):
+    """The result JSON (the CLI's contract, sent as stored), or its series as CSV; 409 while there is no result.
+    With ``wait``, the request waits up to ``wait`` s for the job to be final first."""
+    job = await _final_job(store, job_id, wait)
+    text = await run_in_threadpool(_result_text, store, job)
     if format == "csv":
-        return Response(result_csv(json.loads(text)), media_type="text/csv",
+        csv = await run_in_threadpool(lambda: result_csv(json.loads(text)))
+        return Response(csv, media_type="text/csv",
                         headers={"Content-Disposition": f'attachment; filename="{job.model}-{job_id}.csv"'})
     return Response(text, media_type="application/json")
 
