@@ -7,6 +7,9 @@ extra): its example's workflow per speed, the excitation's DFT then ``Assembly.v
 loss-factor damping matrix of every harmonic (the peer test's restatement of the example,
 tests/engines/torsion/test_opentorsion_peer.py). Both give the same per-order section moments (that test).
 
+Also the single-speed frequency model of the same engine at 1800 rpm, classic and ``parametric`` (the harmonic
+balance of :mod:`engines.torsion.periodic`, 50 harmonics: 910 complex unknowns), in the same run.
+
 Run: ``python -m bench.bench_drivetrain``.
 """
 
@@ -15,6 +18,7 @@ import time
 import numpy as np
 
 from engines.presets import preset
+from engines.torsion.response import FrequencyOptions, run_frequency
 from engines.torsion.sweep import FrequencySweepOptions, run_frequency_sweep
 
 OPTIONS = FrequencySweepOptions(speed_from_rpm=1000.0, speed_to_rpm=2498.5, speed_step_rpm=1.5, harmonics=24)
@@ -36,6 +40,11 @@ def main():
     ours = best_s(lambda: run_frequency_sweep(spec, OPTIONS), repeat=20)
     print(f"frequency sweep, mendes-2008-i6-diesel, {speeds.size} speeds x {OPTIONS.harmonics} orders:"
           f" {ours * 1e3:.1f} ms warm")
+    run_frequency(spec, FrequencyOptions(parametric=True))
+    classic = best_s(lambda: run_frequency(spec, FrequencyOptions(inertia_model="exact_mean")), repeat=10)
+    parametric = best_s(lambda: run_frequency(spec, FrequencyOptions(parametric=True)), repeat=5)
+    print(f"frequency model at 1800 rpm, mendes-2008-i6-diesel, 50 harmonics: classic {classic * 1e3:.1f} ms,"
+          f" parametric {parametric * 1e3:.0f} ms ({parametric / classic:.1f}x)")
     try:
         from tests.engines.torsion.test_opentorsion_peer import peer_assembly, peer_response
     except Exception as err:  # opentorsion is optional (the test extra)

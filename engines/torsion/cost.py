@@ -14,14 +14,28 @@ FREQUENCY_BYTES_PER_VALUE = 64  # Its working bytes per reported value (measured
 SPEED_HARMONIC_ARRAYS = (2, 2, 3)  # Complex (speed x harmonic) arrays per crank, per inertia, per section.
 SYNTHESIS_COPIES = 2  # Synthesised cycles held at once per section (the samples and their negation).
 SWEEP_CURVES = 3  # Curves over speed per section besides the per-order ones (amplitude, twist, mean).
+PARAMETRIC_MATRIX_COPIES = 2  # The harmonic-balance matrix and the LU factors of its solve.
 
 
 def estimate_frequency_cost(spec: Cranktrain, options) -> Cost:
-    """``frequency``: no time steps; the reported curves over the angle grid."""
+    """``frequency``: no time steps; the reported curves over the angle grid; with ``parametric`` the dense
+    complex harmonic-balance system of ``inertias x (2 harmonics + 1)`` unknowns (:mod:`engines.torsion.periodic`)."""
     points = round(spec.cycle_deg / options.step_deg)
     values = points * FREQUENCY_SERIES_PER_CRANK * spec.n_cranks
-    return Cost(bytes=FREQUENCY_BYTES_PER_VALUE * values, values=values,
-                note=f"{points} angles x {spec.n_cranks} cranks", bytes_options=("options.step_deg",))
+    curves = FREQUENCY_BYTES_PER_VALUE * values
+    if not options.parametric:
+        return Cost(bytes=curves, values=values, note=f"{points} angles x {spec.n_cranks} cranks",
+                    bytes_options=("options.step_deg",))
+    from engines.torsion.chain import equivalent_model
+    from engines.torsion.periodic import check_size
+
+    inertias = equivalent_model(spec, "exact_mean").n_dof
+    check_size(inertias, options.harmonics)
+    unknowns = inertias * (2 * options.harmonics + 1) + 1
+    matrix = PARAMETRIC_MATRIX_COPIES * COMPLEX_BYTES * unknowns**2
+    return Cost(bytes=max(curves, matrix), values=values,
+                note=f"{points} angles x {spec.n_cranks} cranks; harmonic balance of {unknowns} complex unknowns",
+                bytes_options=("options.harmonics", "options.step_deg") if matrix > curves else ("options.step_deg",))
 
 
 def estimate_sweep_cost(spec: Cranktrain, options) -> Cost:

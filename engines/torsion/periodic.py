@@ -31,10 +31,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from engines.description.cranktrain import Cranktrain
+from engines.description.errors import SpecError
 from engines.kinetostatic.model import crank_moments_nm
 from engines.torsion.assembly import throw_moments
 from engines.torsion.chain import Response, TorsionModel, _tree_matrix
 
+MAX_UNKNOWNS = 3000  # Largest harmonic-balance system (a dense complex solve of about 2.4 s, 290 MB).
 RULE = ("parametric: the slider-crank's varying inertia and the gas moment at the vibrating crank angle,"
         " linearised about the steady rotation (harmonic balance over the working cycle)")  # What the option does.
 
@@ -75,6 +77,14 @@ def periodic_coefficients(spec: Cranktrain, shaft_deg: np.ndarray, moments: np.n
     return varying, gyro, stiffness
 
 
+def check_size(inertias: int, harmonics: int) -> None:
+    """SpecError naming ``options.harmonics`` when the system of ``inertias`` exceeds MAX_UNKNOWNS."""
+    if inertias * (2 * harmonics + 1) + 1 > MAX_UNKNOWNS:
+        top = ((MAX_UNKNOWNS - 1) // inertias - 1) // 2
+        raise SpecError("options.harmonics", f"with parametric=true at most {top} for a chain of {inertias} inertias"
+                                             f" ({MAX_UNKNOWNS} harmonic-balance unknowns), got {harmonics}")
+
+
 def periodic_response(model: TorsionModel, spec: Cranktrain, shaft_deg: np.ndarray, moments: np.ndarray,
                       crank_spectrum: np.ndarray, load_nm: float, harmonics: int) -> PeriodicResponse:
     """The steady response of the linear time-periodic chain (module docstring) at ``spec.speed_rpm``.
@@ -82,6 +92,7 @@ def periodic_response(model: TorsionModel, spec: Cranktrain, shaft_deg: np.ndarr
     ``crank_spectrum`` (n_cranks, H + 1) is the classic excitation (:func:`engines.torsion.chain.cycle_spectrum`
     of the throw moments), ``load_nm`` the classic load; the result has the classic one's shapes (S = 1)."""
     n, big_h = model.n_dof, harmonics
+    check_size(n, harmonics)
     h = np.arange(-big_h, big_h + 1)
     w0 = spec.omega_rad_s * 360.0 / spec.cycle_deg  # circular frequency of the cycle's harmonic 1
     w = h * w0

@@ -55,6 +55,16 @@ def test_expensive_requests_are_refused_before_any_worker_starts(make_client, mo
     assert not runner.running and not runner.pids(), "a job started in a worker"
 
 
+def test_a_harmonic_balance_beyond_the_engine_bound_is_refused_at_submit(make_client):
+    client = make_client(WORKERS=1)
+    r = client.post("/api/jobs", json={"model": "frequency", "spec": description("mendes-2008-i6-diesel"),
+                                       "options": {"parametric": True, "harmonics": 360}})
+    assert r.status_code == 422, r.text
+    assert [f["path"] for f in r.json()["fields"]] == ["options.harmonics"]
+    assert "at most 166" in r.json()["fields"][0]["message"]
+    assert client.get("/api/jobs").json()["count"] == 0
+
+
 def test_the_frequency_sweep_of_the_issue_is_refused_for_its_memory():
     spec = from_dict(description("gas-360"))
     cost = estimate_cost("frequency-sweep", spec, model_options("frequency-sweep",
@@ -138,6 +148,7 @@ MEASURED = [  # (model, preset, options, bytes checked): small real runs
     ("mbs", "thesis-2cyl-gas", {"steps_per_rev": 400}, False),  # memory: the analytic start's bound (below)
     ("mbs-runup", "thesis-2cyl-gas", {"speed_from_rpm": 1000, "speed_to_rpm": 2000}, True),
     ("compare", "thesis-4cyl-gas", {"steps_per_rev": 200}, True),
+    ("frequency", "mendes-2008-i6-diesel", {"parametric": True, "harmonics": 120}, True),
     ("sweep", "thesis-4cyl-gas", {"model": "mbs", "model_options": {"steps_per_rev": 200, "error_estimate": False},
                                   "parameters": {"speed_rpm": [3000, 5000]}, "executor": "serial",
                                   "metrics": ["steps"]}, True),

@@ -173,3 +173,9 @@ def test_parametric_takes_the_exact_mean_inertia():
         FrequencyOptions(parametric=True, inertia_model="frahme")
     result = run_frequency(preset("mendes-2008-i6-diesel"), FrequencyOptions(parametric=True))
     assert result.scalars["parametric"] is True and "harmonic balance" in result.scalars["parametric_model"]
+
+
+def test_the_harmonic_balance_is_bounded_before_it_runs():
+    spec = preset("mendes-2008-i6-diesel")  # 9 inertias: at most 166 harmonics
+    with pytest.raises(SpecError, match=r"options.harmonics.*at most 166 for a chain of 9 inertias"):
+        run_frequency(spec, FrequencyOptions(parametric=True, harmonics=167, step_deg=0.25))
