@@ -21,8 +21,8 @@ from engines.description.fields import default_of
 from engines.description.schema import json_schema
 
 Progress = Callable[[float, str], bool]
-SHARED_THROW_MODELS = ("kinetostatic", "balance", "mbs", "sweep", "analytic", "flywheel-sizing", "frequency",
-                       "frequency-sweep", "compare", "damper-design")  # Models that run V/W/boxer pins shared by rods.
+SHARED_THROW_MODELS = ("kinetostatic", "balance", "mbs", "mbs-runup", "sweep", "analytic", "flywheel-sizing",
+                       "frequency", "frequency-sweep", "compare", "damper-design")  # Models that run shared V/W pins.
 log = logging.getLogger("cranksim.models")
 
 

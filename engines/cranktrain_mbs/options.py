@@ -64,17 +64,18 @@ class RunupOptions:
     """Options of the multibody run-up (thesis 5.4, 5.5: transient torsional response over speed).
 
     speed_from_rpm, speed_to_rpm : speed range
-    mode : "drive" — crank 1 is held on a linear speed ramp by a dynamometer: the mean-gas load,
-        the moment that accelerates the rigid shaft along the ramp, and a damper
-        (``drive_damping_nms_per_rad``) between the ramp and crank 1; "reduced_load" — the
+    mode : "drive" — the load body (driveline, dual-mass secondary or crank 1) is held on a linear speed
+        ramp by a dynamometer: the mean gas moment at the ramp speed and the moment that accelerates the
+        rigid shaft along the ramp fed forward, and a damper (``drive_damping_nms_per_rad``) between the
+        ramp and the load body; the absolute dampers act about the ramp speed; "reduced_load" — the
         thesis' way: a constant load of ``load_fraction`` times the mean gas moment lets the engine
         accelerate by itself (the run ends at speed_to_rpm or after ``max_time_s``)
     rate_rpm_per_s : ramp rate of the drive
     steps_per_rev_at_start : time step, constant over the run, as a fraction of the first revolution
         (thesis: 800); "auto" (default): the step the highest torsional mode needs at ``speed_to_rpm``
         (the finest need over the ramp), so every speed of the ramp gets at least the steady state's resolution
-    drive_damping_nms_per_rad : damper between the speed ramp and crank 1 (default: 20 x shaft inertia
-        per second, which follows the ramp within a fraction of a percent)
+    drive_damping_nms_per_rad : damper between the speed ramp and the load body (default: 20 x shaft inertia
+        per second; each cycle's mean speed off the ramp by more than 0.5 % warns)
     The gas pressure follows the instantaneous speed: the description's tables interpolated over speed the
     way the frequency sweep does (:func:`engines.gas.pressure.gas_curves_over_speed`), or the one curve of
     a speed-independent gas description.
@@ -94,7 +95,7 @@ class RunupOptions:
     stiffness_factor: float = opt.stiffness_factor()
     drive_damping_nms_per_rad: float | None = fd.number(
         None, lo=0.0, hi=1e9, lo_open=True, unit="Nm s/rad", display="nms_rad", nullable=True,
-        label="Drive damping", help="between the speed ramp and crank 1 (blank: 20 x shaft inertia per second)")
+        label="Drive damping", help="between the speed ramp and the load body (blank: 20 x shaft inertia per second)")
     path: str = _path()
 
     def __post_init__(self):

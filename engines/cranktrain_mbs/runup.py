@@ -3,6 +3,7 @@
 import dataclasses
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -14,7 +15,7 @@ from engines.cranktrain_mbs.assembly import (
     build_model,
     shaft_histories,
 )
-from engines.cranktrain_mbs.drivetrain import load_body
+from engines.cranktrain_mbs.drivetrain import chain_scalars, load_body
 from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
 from engines.cranktrain_mbs.steady import initial_speed_rad_s, progress_adapter
 from engines.description.cranktrain import Cranktrain
@@ -28,40 +29,101 @@ from engines.mbs import (
 from engines.torsion.sweep import gas_knot_speeds
 
 MIN_RUNUP_CYCLES = 2  # Working cycles a run-up must cover: the first settles, a window needs a full cycle.
+DRIVE_BANDWIDTH_PER_S = 20.0  # Default drive damping over the drive's inertia, D / J [1/s].
+MEAN_INERTIA_POINTS = 720  # Shaft angles over a cycle for the oscillating masses' mean inertia.
+RAMP_TOLERANCE = 0.005  # A cycle mean speed off the ramp by more than this fraction of the ramp speed warns.
+DUAL_MASS_EXTREMES = {  # Per cycle of a run-up: the dual-mass flywheel's twist and moment range.
+    "dual_mass_twist_min_rad": ("twist_rad", np.min), "dual_mass_twist_max_rad": ("twist_rad", np.max),
+    "dual_mass_moment_min_nm": ("section_moment_nm", np.min), "dual_mass_moment_max_nm": ("section_moment_nm", np.max)}
 
 
-def _runup_load(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Moment:
-    """The load on the load body (``drivetrain.load_body``) during the run-up: a constant reduced load, or the drive
-    ``M = -mean + J slope + D (w_from + slope min(t, T) - omega)`` as the built-in ramp law."""
-    mean = float(mean_gas_moment_nm(spec).sum())
-    if options.mode == "reduced_load":
-        return Moment("load", body=load_body(spec), value=-options.load_fraction * mean)
-    from engines.rigid_shaft.energy import shaft_inertia_kgm2
+@dataclass(frozen=True)
+class Drive:
+    """The dynamometer of the ``drive`` mode: it holds the load body on the ramp ``w_r(t) = w_from + slope
+    min(t, T)`` with the moment ``M = -G(w_r) + J slope + D (w_r - omega)``: the feed-forward of the mean gas
+    moment ``G`` at the ramp speed and of the moment that accelerates the rigid shaft (``J``: its constant
+    inertia plus the cycle mean of the oscillating masses' ``m u'^2``), and the damper ``D`` that takes up the
+    rest. The absolute dampers act about the ramp speed, ``-d (omega - w_r(t))`` (the vibration only, as in the
+    frequency model and the steady run), so the drive does not have to supply their drag ``d omega``."""
 
-    inertia = shaft_inertia_kgm2(spec)
-    damping = options.drive_damping_nms_per_rad or 20.0 * inertia
+    w_from: float  # [rad/s]
+    slope: float  # [rad/s^2]
+    duration: float  # T [s]
+    inertia: float  # J [kg m^2]
+    damping: float  # D [Nm s/rad]
+
+    def speed(self, t: float) -> float:
+        """The ramp speed w_r(t) [rad/s]."""
+        return self.w_from + self.slope * min(max(t, 0.0), self.duration)
+
+    def moment(self, spec: Cranktrain, speed_rpm: float) -> Moment:
+        """The drive on the load body with the mean gas moment of ``speed_rpm`` fed forward."""
+        mean = float(mean_gas_moment_nm(spec, speed_rpm).sum())
+        value = -mean + self.inertia * self.slope + self.damping * self.w_from
+        return Moment("load", body=load_body(spec), value=value, damping=self.damping,
+                      law=Ramp(slope=self.damping * self.slope, until=self.duration))
+
+
+def drive_inertia_kgm2(spec: Cranktrain) -> float:
+    """The mean inertia the drive accelerates [kg m^2]: the rigid shaft's constant inertia plus the cycle mean
+    of the oscillating masses' ``m sum u'^2`` (:func:`engines.rigid_shaft.energy.shaft_grid`)."""
+    from engines.rigid_shaft.energy import shaft_grid  # noqa: PLC0415
+
+    return float(np.mean(shaft_grid(spec, 0.0, MEAN_INERTIA_POINTS).j_eff))
+
+
+def make_drive(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Drive:
+    """The drive of a ``drive`` run-up (:class:`Drive`); ``D`` = ``drive_damping_nms_per_rad`` or 20 J / s."""
+    inertia = drive_inertia_kgm2(spec)
     w_from, w_to = rpm_to_rad_s(options.speed_from_rpm), rpm_to_rad_s(options.speed_to_rpm)
-    slope = (w_to - w_from) / duration_s
-    feed_forward = inertia * slope  # moment that accelerates the rigid shaft along the ramp
-    return Moment("load", body=load_body(spec), value=-mean + feed_forward + damping * w_from, damping=damping,
-                  law=Ramp(slope=damping * slope, until=duration_s))
+    damping = options.drive_damping_nms_per_rad or DRIVE_BANDWIDTH_PER_S * inertia
+    return Drive(w_from, (w_to - w_from) / duration_s, duration_s, inertia, damping)
 
 
-def _window_amplitudes(h: Histories, cycle: float, sections: int) -> dict[str, np.ndarray]:
-    """Per working cycle of crank 1: the mean speed and each section's half peak-to-peak moment."""
+def _runup_model(spec: Cranktrain, omega0: float, shaft: MbsOptions, options: RunupOptions, drive: Drive | None,
+                 gas_rpm: float, feed_rpm: float):
+    """The run-up's model with the gas curve of ``gas_rpm`` and (drive) the mean gas moment of ``feed_rpm`` fed
+    forward; the absolute dampers about the ramp speed (drive) or to the block (reduced load)."""
+    gas_spec = spec.with_changes(speed_rpm=gas_rpm)
+    if drive is None:
+        mean = float(mean_gas_moment_nm(spec).sum())
+        load = Moment("load", body=load_body(spec), value=-options.load_fraction * mean)
+        return build_model(gas_spec, omega0, shaft, load=load)
+    model = build_model(gas_spec, omega0, shaft, load=drive.moment(spec, feed_rpm),
+                        absolute_reference_rad_s=drive.w_from)
+    forces = model.system.forces
+    for body, d in model.chain.absolute:  # d (w_from - omega) -> d (w_r(t) - omega)
+        name = next(n for n, f in forces.items() if isinstance(f, Moment) and f.body == body and f.name != "load")
+        forces[name] = dataclasses.replace(forces[name], law=Ramp(slope=d * drive.slope, until=drive.duration))
+    return model
+
+
+def _window_amplitudes(h: Histories, cycle: float, sections: int, dual_mass: int | None = None) -> dict:
+    """Per working cycle of crank 1: the mean speed (the time mean of crank 1's speed), the mean time and each
+    section's half peak-to-peak moment and twist; with the dual-mass flywheel's section ``dual_mass``, its
+    smallest and largest twist and moment in the cycle."""
     count = int(h.shaft_rad[-1] // cycle)
     which = np.minimum((h.shaft_rad // cycle).astype(int), count)
-    speed, amplitude, twist = [], [[] for _ in range(sections)], [[] for _ in range(sections)]
+    speed, times, amplitude, twist = [], [], [[] for _ in range(sections)], [[] for _ in range(sections)]
+    extremes = {name: [] for name in DUAL_MASS_EXTREMES}
     for w in range(1, count):  # the first cycle still carries the start transient
         rows = which == w
         if rows.sum() < 8:
             continue
         speed.append(float(rad_s_to_rpm(np.mean(h.signals["omega_rad_s"][rows]))))
+        times.append(float(np.mean(h.signals["time_s"][rows])))
         for k in range(sections):
             amplitude[k].append(0.5 * float(np.ptp(h.signals["section_moment_nm"][k][rows])))
             twist[k].append(0.5 * float(np.ptp(h.signals["twist_rad"][k][rows])))
-    return {"speed_rpm": np.array(speed), "section_moment_amplitude_nm": [np.array(a) for a in amplitude],
-            "twist_amplitude_rad": [np.array(a) for a in twist]}
+        if dual_mass is not None:
+            for name, (signal, pick) in DUAL_MASS_EXTREMES.items():
+                extremes[name].append(float(pick(h.signals[signal][dual_mass][rows])))
+    out = {"speed_rpm": np.array(speed), "time_s": np.array(times),
+           "section_moment_amplitude_nm": [np.array(a) for a in amplitude],
+           "twist_amplitude_rad": [np.array(a) for a in twist]}
+    if dual_mass is not None:
+        out.update({name: np.array(values) for name, values in extremes.items()})
+    return out
 
 
 def _concatenate(parts):
@@ -125,9 +187,9 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     if options.mode == "reduced_load":
         duration = options.max_time_s
     shaft = MbsOptions(stiffness_factor=options.stiffness_factor)
-    load = _runup_load(spec, options, duration)
+    drive = make_drive(spec, options, duration) if options.mode == "drive" else None
     step, warnings, step_scalars = runup_step(spec, options)
-    model = build_model(start_spec, omega0, shaft, load=load)
+    model = _runup_model(spec, omega0, shaft, options, drive, options.speed_from_rpm, options.speed_from_rpm)
     speed_dependent = spec.gas.kind != "none" and len(gas_knot_speeds(spec)) > 1
     stop_rpm = max(options.speed_to_rpm, options.speed_from_rpm)
 
@@ -138,14 +200,16 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
         parts = [sim]
     else:
         assembly = model.system.assemble()
-        parts, t, omega, previous = [], 0.0, omega0, omega0
+        mean = float(rpm_to_rad_s(options.speed_from_rpm))  # the start's mean speed (omega0: at angle 0)
+        parts, t, omega, previous = [], 0.0, mean, mean
         while t < duration * (1.0 - 1e-12):
-            expected = omega + 0.5 * (omega - previous)  # the speed in the middle of the coming revolution
+            expected = omega + (omega - previous) if len(parts) > 1 else omega  # in the coming revolution
             span = min(2.0 * math.pi / max(omega, 1e-9), duration - t)
             nsteps = max(1, round(span / step))
             end = duration if duration - t - nsteps * step < 0.5 * step else t + nsteps * step
-            gas = build_model(spec.with_changes(speed_rpm=float(rad_s_to_rpm(max(expected, 1e-3)))), omega0, shaft,
-                              load=load).system.assemble()
+            ramp = float(rad_s_to_rpm(drive.speed(0.5 * (t + end)))) if drive else 0.0
+            gas = _runup_model(spec, omega0, shaft, options, drive, float(rad_s_to_rpm(max(expected, 1e-3))),
+                               ramp).system.assemble()
             segment = assembly.with_parameters(f_par=gas.f_par, f_ldata=gas.f_ldata)
             if parts:
                 segment = segment.with_parameters(q0=parts[-1].q[-1], v0=parts[-1].v[-1])
@@ -154,7 +218,9 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
             parts.append(sim)
             if not sim.success:
                 break
-            previous, omega, t = omega, float(sim.velocity("crank1")[-1]), end
+            # the revolution's mean speed (the speed at its end carries the cyclic fluctuation at one phase)
+            turned = float(sim.coordinate("crank1")[-1] - sim.coordinate("crank1")[0])
+            previous, omega, t = omega, turned / (end - t), end
             if options.mode == "reduced_load" and rad_s_to_rpm(omega) >= stop_rpm:
                 break
         sim = _concatenate(parts) if parts[-1].success else parts[-1]
@@ -167,16 +233,31 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     if not sim.success:
         return failed("mbs-runup", spec, f"multibody integration failed: {sim.message}", scalars=stats)
     h = shaft_histories(model, sim)
-    windows = _window_amplitudes(h, math.radians(spec.cycle_deg), len(h.signals["section_moment_nm"]))
+    windows = _window_amplitudes(h, math.radians(spec.cycle_deg), len(h.signals["section_moment_nm"]),
+                                 model.chain.dual_mass_section)
     if windows["speed_rpm"].size == 0:
         return failed("mbs-runup", spec, "the run-up covered fewer than two working cycles (the first settles):"
                                          " lower rate_rpm_per_s or widen the speed range", scalars=stats)
     reached = float(rad_s_to_rpm(sim.velocity("crank1")[-1]))
-    if reached < 0.99 * options.speed_to_rpm:
+    if drive is None and reached < 0.99 * options.speed_to_rpm:  # (a drive run: its ramp error below)
         warnings.append(f"the run ended at {reached:.0f} rpm, below speed_to_rpm = {options.speed_to_rpm:g}")
-    scalars = {**stats, "final_speed_rpm": reached,
-               "section_moment_amplitude_max_nm": [float(a.max()) if a.size else 0.0
-                                                   for a in windows["section_moment_amplitude_nm"]]}
+    chain_values, chain_warnings = chain_scalars(model.chain)
+    scalars = {**stats, "final_speed_rpm": reached, **chain_values}
+    warnings += chain_warnings
+    if drive is not None:  # how well the run followed its ramp, cycle by cycle
+        ramp = np.array([float(rad_s_to_rpm(drive.speed(t))) for t in windows["time_s"]])
+        windows["ramp_speed_rpm"] = ramp
+        off = np.abs(windows["speed_rpm"] - ramp) / ramp
+        worst = int(np.argmax(off))
+        scalars.update(drive_inertia_kgm2=drive.inertia, drive_damping_nms_per_rad=drive.damping,
+                       ramp_speed_error_max_rpm=float(np.max(np.abs(windows["speed_rpm"] - ramp))),
+                       ramp_speed_error_max=float(off[worst]), ramp_tolerance=RAMP_TOLERANCE)
+        if off[worst] > RAMP_TOLERANCE:
+            warnings.append(f"the cycle mean speed left the ramp by {100 * off[worst]:.2g} % at"
+                            f" {ramp[worst]:.0f} rpm (tolerance {100 * RAMP_TOLERANCE:g} %): raise"
+                            " drive_damping_nms_per_rad or lower rate_rpm_per_s")
+    scalars["section_moment_amplitude_max_nm"] = [float(a.max()) if a.size else 0.0
+                                                  for a in windows["section_moment_amplitude_nm"]]
     peaks = [float(windows["speed_rpm"][int(np.argmax(a))]) if a.size else math.nan
              for a in windows["section_moment_amplitude_nm"]]
     scalars["section_moment_peak_speed_rpm"] = peaks

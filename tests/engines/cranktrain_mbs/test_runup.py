@@ -1,0 +1,196 @@
+"""The multibody run-up (``mbs-runup``): the drive follows its ramp on every preset, shared crank pins, and the
+dual-mass flywheel passing its resonance. Expected values come from the ramp itself (speed_from + rate t), the
+frequency model at the cycles' speeds and hand-built eigenvalue problems, never from the run-up.
+
+Tolerance on the ramp (``runup.RAMP_TOLERANCE``, 0.5 % of the ramp speed, and here also 5 % of the speed the ramp
+sweeps in one working cycle): a run-up reads each amplitude over one working cycle, over which the speed moves by
+``rate x cycle time`` (95-110 rpm in these runs); a cycle mean speed within 5 % of that spread sits where the ramp
+puts it to within the run-up's own speed resolution. The drive (``runup.Drive``) feeds the mean gas moment at the
+ramp speed and the rigid shaft's acceleration forward and damps the rest with D = 20 J / s; what is left is the
+mean moment the vibration takes (dampers, friction), divided by D.
+"""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from engines.core import dual_mass
+from engines.cranktrain_mbs.options import RunupOptions
+from engines.cranktrain_mbs.runup import RAMP_TOLERANCE, drive_inertia_kgm2, run_mbs_runup
+from engines.kinetostatic.kinematics import slider_crank
+from engines.models import run_model
+from engines.presets import preset
+from engines.rigid_shaft.energy import shaft_inertia_kgm2
+
+DMF = "example-i4-dual-mass-flywheel"
+MENDES = "mendes-2008-i6-diesel"
+WINDOW_SHARE = 0.05  # A cycle mean speed may be off the ramp by this share of the speed swept in one cycle.
+
+
+def ramp_rpm(options: RunupOptions, t):
+    """The ramp the drive is asked to follow, from the options alone."""
+    return options.speed_from_rpm + options.rate_rpm_per_s * np.asarray(t)
+
+
+def assert_follows_ramp(spec, result, options):
+    assert result.ok, result.message
+    speed, t = np.asarray(result.series["speed_rpm"]), np.asarray(result.series["time_s"])
+    ramp = ramp_rpm(options, t)
+    np.testing.assert_allclose(result.series["ramp_speed_rpm"], ramp, rtol=1e-12)
+    cycle_s = spec.cycle_deg / 360.0 * 60.0 / speed  # time of one working cycle at the cycle's speed
+    error = np.abs(speed - ramp)
+    assert np.all(error < RAMP_TOLERANCE * ramp), (speed, ramp)
+    assert np.all(error < WINDOW_SHARE * options.rate_rpm_per_s * cycle_s), (error, options.rate_rpm_per_s * cycle_s)
+    assert not [w for w in result.warnings if "left the ramp" in w]
+    return error
+
+
+def test_drive_inertia_is_the_rigid_shaft_plus_the_mean_oscillating_inertia():
+    """J of the feed-forward: the rigid shaft's constant inertia plus the cycle mean of m u'^2 per cylinder, the
+    latter by quadrature of the slider-crank derivative here (centric crank: u' = r (sin a + l sin 2a / (2
+    sqrt(L^2 - r^2 sin^2 a))))."""
+    for name in (DMF, MENDES, "thesis-2cyl-gas"):
+        spec = preset(name)
+        g = spec.geometry
+        a = np.linspace(0.0, 2.0 * np.pi, 4096, endpoint=False)
+        r, rod = g.crank_radius_m, g.rod_length_m
+        du = r * (np.sin(a) + r * np.sin(2.0 * a) / (2.0 * np.sqrt(rod**2 - (r * np.sin(a)) ** 2)))
+        assert g.pin_offset_m == 0.0
+        assert np.allclose(du, slider_crank(a, r, rod, 0.0).du, rtol=0, atol=1e-12)
+        expected = shaft_inertia_kgm2(spec) + spec.n_cylinders * spec.oscillating_mass_kg * np.mean(du**2)
+        assert drive_inertia_kgm2(spec) == pytest.approx(expected, rel=1e-9)
+
+
+def test_absolute_dampers_do_not_drag_the_drive_off_its_ramp():
+    """thesis-2cyl-gas with 2 Nm s/rad absolute damping at both throws (cheap: 200 steps per revolution). The
+    drive before issue 14 let the dampers' drag d w (4 Nm s/rad x w) act against its damping of 20 J / s: its one
+    cycle ran at 2850 rpm against the ramp's 3200 (11 % low) and it ended at 2900 of 3400 rpm. The dampers now
+    act about the ramp speed, as in the frequency model."""
+    spec = preset("thesis-2cyl-gas")
+    spec = spec.with_changes(crankshaft=replace(spec.crankshaft, absolute_damping_nms_per_rad=(2.0, 2.0)))
+    options = RunupOptions(speed_from_rpm=3000, speed_to_rpm=3400, rate_rpm_per_s=4000, steps_per_rev_at_start=200)
+    result = run_mbs_runup(spec, options)
+    assert_follows_ramp(spec, result, options)
+    assert result.scalars["drive_damping_nms_per_rad"] == pytest.approx(20.0 * drive_inertia_kgm2(spec), rel=1e-12)
+
+
+def test_shared_pins_run_up_through_the_model_table():
+    """The V-twin's two rods on one pin (one throw, the flywheel lumped on it: no section) run up through
+    run_model, which refused shared pins for the run-up before."""
+    spec = preset("example-vtwin90")
+    assert spec.shares_throws and spec.n_cranks == 1
+    options = {"speed_from_rpm": 3000, "speed_to_rpm": 3400, "rate_rpm_per_s": 4000}
+    result = run_model("mbs-runup", spec, options)
+    assert_follows_ramp(spec, result, RunupOptions(**options))
+    assert result.scalars["section_names"] == [] and result.series["section_moment_amplitude_nm"] == []
+
+
+@pytest.mark.slow  # 145 000 steps: 5 s compiled
+def test_dual_mass_flywheel_run_up_follows_its_ramp():
+    """example-i4-dual-mass-flywheel 1000-2000 rpm at 1000 rpm/s: the load acts on the driveline behind the clutch
+    and the arc spring. Before issue 14's fix the drive ended 190 rpm below the ramp (1507 of 1700 rpm: the
+    absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 2.2 rpm (0.17 %,
+    2.3 % of a cycle's sweep) in the second cycle, where the arc-spring mode still rings from the start; then
+    below 1 rpm."""
+    spec = preset(DMF)
+    options = RunupOptions(speed_from_rpm=1000, speed_to_rpm=2000, rate_rpm_per_s=1000)
+    result = run_mbs_runup(spec, options)
+    error = assert_follows_ramp(spec, result, options)
+    assert np.max(error[3:]) < 1.5
+    # the dual-mass flywheel isolates: above 1500 rpm its moment swings by less than a tenth of crank 1's section
+    names = result.scalars["section_names"]
+    dmf = np.asarray(result.series["section_moment_amplitude_nm"][names.index("flywheel secondary-flywheel primary")])
+    crank = np.asarray(result.series["section_moment_amplitude_nm"][names.index("flywheel primary-crank 1")])
+    fast = np.asarray(result.series["speed_rpm"]) > 1500
+    assert np.all(dmf[fast] < 0.15 * crank[fast])
+
+
+@pytest.mark.slow  # 82 000 steps: 2-4 s compiled
+def test_mendes_run_up_follows_its_ramp():
+    """mendes-2008-i6-diesel 1000-2500 rpm at 2000 rpm/s: scaled gas whose mean moment falls from 1070 Nm at
+    2200 rpm to 556 Nm at 2500 rpm, absolute dampers at six throws. Before: the run ended at 2000 rpm. Measured:
+    largest error 1.4 rpm (0.06 %) at 2250 rpm, after the order-6 resonance (2160 rpm) took its damping energy."""
+    spec = preset(MENDES)
+    options = RunupOptions(speed_from_rpm=1000, speed_to_rpm=2500, rate_rpm_per_s=2000)
+    result = run_mbs_runup(spec, options)
+    assert_follows_ramp(spec, result, options)
+    assert "flywheel-crank 1" in result.scalars["section_names"]
+
+
+@pytest.mark.slow  # 41 000 steps and 4 frequency solutions: 4-5 s compiled
+def test_v8_run_up_amplitudes_equal_the_frequency_model_at_the_cycles_speeds():
+    """example-v8-crossplane (two rods per pin) 1000-1500 rpm at 1000 rpm/s, below its resonances (the frequency
+    model's amplitudes change by less than 15 % over the range): each cycle's section moment amplitude (half
+    peak-to-peak) against the frequency model's at the cycle's mean speed, within 5 % (measured: 3.6 %; the
+    steady MBS and the frequency model of this engine differ by about 3 % in range,
+    tests/engines/torsion/test_shared_pins.py; the cycle's speed moves by 8 % within it)."""
+    spec = preset("example-v8-crossplane")
+    options = {"speed_from_rpm": 1000, "speed_to_rpm": 1500, "rate_rpm_per_s": 1000}
+    result = run_model("mbs-runup", spec, options)
+    assert_follows_ramp(spec, result, RunupOptions(**options))
+    assert result.scalars["section_names"] == ["crank 1-crank 2", "crank 2-crank 3", "crank 3-crank 4"]
+    amplitudes = np.asarray(result.series["section_moment_amplitude_nm"])
+    for w, speed in enumerate(result.series["speed_rpm"]):
+        frequency = run_model("frequency", spec.with_changes(speed_rpm=float(speed)))
+        assert frequency.ok, frequency.message
+        expected = [0.5 * np.ptp(m) for m in frequency.series["section_moment_nm"]]
+        np.testing.assert_allclose(amplitudes[:, w], expected, rtol=0.05)
+
+
+def order_two_critical_speeds_rpm(spec, arc_stiffness: float) -> float:
+    """The order-2 critical speed of the arc-spring mode, the chain built by hand: driveline - clutch - secondary -
+    arc spring (linearised at ``arc_stiffness``) - primary with the cranks (the crank sections are 40 times stiffer
+    than the stop: one inertia, each throw's Frahme inertia)."""
+    m, g = spec.masses, spec.geometry
+    engine = spec.flywheel.inertia_kgm2 + spec.n_cylinders * (m.crank_inertia_kgm2 + g.crank_radius_m**2 * (
+        m.crank_rotating_kg + m.rod_kg + m.piston_kg / 2.0))
+    assert m.rod_kg == 0.0
+    k, kc = arc_stiffness, spec.load.stiffness_nm_per_rad
+    mass = np.diag([spec.load.inertia_kgm2, spec.flywheel.dual_mass.secondary_inertia_kgm2, engine])
+    stiffness = np.array([[kc, -kc, 0.0], [-kc, kc + k, -k], [0.0, -k, k]])
+    omega = np.sqrt(np.abs(scipy.linalg.eigh(stiffness, mass, eigvals_only=True)))
+    return 60.0 * omega[1] / (2.0 * np.pi) / 2.0  # the lowest elastic mode, met by order 2 (four cylinders)
+
+
+@pytest.mark.slow  # 508 000 steps: 12 s compiled
+def test_dual_mass_flywheel_run_up_passes_its_resonance_on_the_stops():
+    """example-i4-dual-mass-flywheel 300-1000 rpm at 200 rpm/s (drive damping 72 Nm s/rad = 100 J / s: a stiff
+    dynamometer). The arc-spring mode meets order 2 at 244 rpm on the first stage and 515 rpm on the second
+    (hand-built chains); its twist swings onto the end stop (33 deg), which stiffens the spring (hardening: the
+    resonance bends to higher speeds), until it jumps down above the second stage's critical speed and below the
+    stop's (1008 rpm); above, the dual-mass flywheel isolates. Measured: twist up to 36.1 deg (the stop 3.1 deg
+    deep, 1500 Nm) at 410 rpm, twist amplitude 27.7 deg at 724 rpm, 16.5 at 751, 2.8 deg at 967 rpm with 53 Nm
+    against crank 1's 287 Nm. In the resonance the vibration takes and gives back up to ~150 Nm of mean moment:
+    the cycle mean speeds leave the ramp by up to 2.1 % there, and the result warns."""
+    spec = preset(DMF)
+    options = RunupOptions(speed_from_rpm=300, speed_to_rpm=1000, rate_rpm_per_s=200, drive_damping_nms_per_rad=72.0)
+    result = run_mbs_runup(spec, options)
+    assert result.ok, result.message
+    stage2, stop = (order_two_critical_speeds_rpm(spec, k) for k in (1500.0, 20000.0))
+    assert order_two_critical_speeds_rpm(spec, 300.0) < stage2 < stop
+    series, names = result.series, result.scalars["section_names"]
+    speed = np.asarray(series["speed_rpm"])
+    k = names.index("flywheel secondary-flywheel primary")
+    twist = np.degrees(series["twist_amplitude_rad"][k])
+    moment = np.asarray(series["section_moment_amplitude_nm"][k])
+    top = np.degrees(series["dual_mass_twist_max_rad"])
+    dmf = spec.flywheel.dual_mass
+    # on the stop below the second stage's critical speed, its moment beyond the spring's at the stop
+    on_stop = top > dmf.stop_deg
+    assert np.any(on_stop & (speed < stage2))
+    at_stop = float(dual_mass.spring_moment_nm(dmf, np.array([math.radians(dmf.stop_deg)]))[0])
+    assert np.max(series["dual_mass_moment_max_nm"]) > 2.0 * at_stop
+    # the jump: the first cycle after which the twist amplitude stays below half its largest
+    low = twist < 0.5 * twist.max()
+    jump = next(w for w in range(len(twist)) if low[w:].all())
+    assert stage2 < speed[jump] < stop, (speed[jump], stage2, stop)
+    assert not on_stop[jump + 1:].any()
+    # isolation at the top: the arc spring passes a small fraction of the engine's section moment
+    crank = np.asarray(series["section_moment_amplitude_nm"][names.index("flywheel primary-crank 1")])
+    assert moment[-1] < 0.1 * moment.max() and moment[-1] < 0.25 * crank[-1]
+    # the speeds are read per cycle: where they left the ramp by more than the tolerance the result says so
+    off = np.abs(speed - np.asarray(series["ramp_speed_rpm"])) / np.asarray(series["ramp_speed_rpm"])
+    assert (off.max() > RAMP_TOLERANCE) == any("left the ramp" in w for w in result.warnings)
