@@ -8,10 +8,12 @@
   same viscous dampers the two agree within 0.5 % of every crank section's range (test). The parametric frequency model
   (``parametric=True``: those terms linearised, harmonic balance; checked against a shooting solution in
   ``tests/engines/torsion/test_periodic.py``) is the same model as the MBS up to the loss factor: hysteretic
-  per harmonic there, fitted viscous section dampers in the MBS (``drivetrain.LOSS_FACTOR_RULE``). Measured
-  (ranges, peak-to-peak): crankshaft and flywheel sections within 0.57 %, the free-end sections within 2.3 %
-  (their ranges are a fifteenth of the crank sections'); pointwise on a common time base within 0.8 % and
-  3.2 % of the range.
+  per harmonic there, fitted viscous section dampers in the MBS (``drivetrain.LOSS_FACTOR_RULE``), compared
+  up to order 60: the MBS's crank moments (gas force times the lever) carry orders above the gas curve's 25,
+  which the free end feels (at order 25 the free-end sections differ by 2.3 %, pointwise 3.2 %). Measured
+  (ranges, peak-to-peak): crankshaft and flywheel sections within 0.57 %, the free-end sections within 1.74 %
+  (their ranges are a fifteenth of the crank sections'); pointwise on a common time base within 0.76 % and
+  1.85 % of the range.
 - Dual-mass flywheel: the twist-vs-moment loop of the arc spring lies on the one spring curve
   (:func:`engines.core.dual_mass.spring_moment_nm`) within the friction band, with both stages and the stop
   visited when the operating point sits near the breaks; and the arc spring's moment read off the
@@ -34,8 +36,9 @@ from engines.torsion.response import FrequencyOptions, run_frequency
 from tests.engines.mendes_cases import light_scaled, viscous_mendes
 
 MENDES_SPEEDS = (1200.0, 1800.0, 2160.0)  # 2160 rpm: the frequency sweep's peak (order 6 on mode 1)
-CRANK_RANGE, FREE_END_RANGE = 0.01, 0.03  # tolerances on the ranges (measured 0.57 %, 2.3 %)
-CRANK_POINTWISE, FREE_END_POINTWISE = 0.012, 0.04  # pointwise, of the range (measured 0.8 %, 3.2 %)
+COMPARED_HARMONICS = 120  # the MBS's crank moments (gas force x lever) carry orders above the gas curve's 25
+CRANK_RANGE, FREE_END_RANGE = 0.01, 0.02  # tolerances on the ranges (measured 0.57 %, 1.74 %)
+CRANK_POINTWISE, FREE_END_POINTWISE = 0.012, 0.025  # pointwise, of the range (measured 0.76 %, 1.85 %)
 SETTLE_LINEAR = 6  # the flywheel shaft undamped: the first mode decays slower than with the loss factors
 LINEAR_LIMIT = 0.005  # light pistons, gas at 5 %: MBS against the classic model, of a crank section's range
 
@@ -54,7 +57,7 @@ def test_mendes_mbs_agrees_with_the_frequency_model(speed):
     spec = preset("mendes-2008-i6-diesel").with_changes(speed_rpm=speed)
     mbs = run_mbs(spec, MbsOptions(settle_cycles=2, error_estimate=False))
     assert mbs.ok, mbs.message
-    frequency = run_frequency(spec, FrequencyOptions(parametric=True, step_deg=0.5))
+    frequency = run_frequency(spec, FrequencyOptions(parametric=True, harmonics=COMPARED_HARMONICS, step_deg=0.5))
     assert mbs.scalars["section_names"] == frequency.scalars["section_names"]
     assert mbs.scalars["element_names"] == frequency.scalars["element_names"]
     assert mbs.scalars["loss_factor_reference_hz"] == pytest.approx(frequency.scalars["natural_frequencies_hz"][0],
