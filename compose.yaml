@@ -14,7 +14,9 @@ services:
 
   worker:
     image: cranksim:dask
-    command: ["dask", "worker", "tcp://scheduler:8786", "--nworkers", "1", "--nthreads", "1", "--no-dashboard"]
+    # --preload: each worker imports the engines and loads the kernels compiled into the image when it starts
+    command: ["dask", "worker", "tcp://scheduler:8786", "--nworkers", "1", "--nthreads", "1", "--no-dashboard",
+              "--preload", "engines.studies.executors"]
     depends_on: [scheduler]
     deploy:
       replicas: 2

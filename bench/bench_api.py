@@ -19,15 +19,22 @@ running" (goal below 20 ms):
 - sweep through the API (issue 17): 16 MBS steady states of thesis-2cyl-gas (flywheel 0.5 .. 2 kg m^2) on a pool
   of 2 processes inside the job, against the same sweep run serially in this process (goal: 1.7x the
   throughput); then the same sweep through a server whose CRANKSIM_DASK_SCHEDULER names a LocalCluster of 2
-  worker processes (first run: the Dask workers import the engines and load the kernels; second: warm).
+  worker processes (one thread each), preloaded as compose.yaml's workers are (``engines.studies.executors``:
+  the engines imported and the kernels loaded when a worker starts), and the per-point time on each executor.
 
-Run: ``python -m bench.bench_api [--jobs 50] [--workers N] [--no-sweep]`` (from the repository root).
+- first MBS job as after ``make run`` on a fresh clone (issue 17, goal below 5 s): ``cranksim warm`` into an empty
+  numba cache (the compilation ``make run`` does once; timed apart), a server started on it, an MBS job of
+  thesis-2cyl-gas submitted as soon as it answers: submit to result.
+
+Run: ``python -m bench.bench_api [--jobs 50] [--workers N] [--no-sweep | --only latency|sweep|first]`` (from the
+repository root).
 """
 
 import argparse
 import asyncio
 import os
 import statistics
+import subprocess
 import tempfile
 import time
 from datetime import datetime
@@ -40,7 +47,7 @@ from engines.description.cranktrain import to_dict
 from engines.models import run_model
 from engines.presets import preset
 from engines.studies.sweep import SweepOptions, run_sweep
-from tests.backend.server import Server
+from tests.backend.server import Server, cranksim_command
 
 TARGET_MS = 20.0  # Issue 7: API overhead per job, submit to running.
 IDLE_JOBS = 20  # Jobs of the idle measurement.
@@ -51,10 +58,12 @@ RESULT_WAIT_S = 30  # ``wait`` of the waiting client's result request.
 IDLE_S = 0.3  # Pause before each submit-to-result job: the server's spares refilled and warm, its log checkpointed.
 KINETOSTATIC_TARGET_MS = 50.0  # Issue 17: kinetostatic submit to result, idle warm server.
 MBS_EXTRA_TARGET_MS = 100.0  # Issue 17: mbs submit to result minus the same solve in this process.
+FIRST_MBS_TARGET_S = 5.0  # Issue 17: make run on a fresh clone, then the first MBS job, submit to result.
 SWEEP_POINTS = 16  # Issue 17: MBS steady states of the API sweep.
 SWEEP_WORKERS = 2  # Processes of the API sweep's pool and workers of the Dask cluster.
 SWEEP_TARGET_RATIO = 1.7  # Issue 17: API sweep throughput over the serial sweep in one process.
 SWEEP_REPEATS = 2  # Serial and API sweeps run alternately this often; the best of each counts (shared cores).
+DASK_PRELOAD = "engines.studies.executors"  # Preload module of the Dask workers (as in compose.yaml).
 
 
 def ts(text: str | None) -> float | None:
@@ -218,6 +227,26 @@ def submit_to_result_section(client: httpx.Client) -> None:
           f" polling client: {(statistics.median(mbs['poll']) - statistics.median(solve)) * 1e3:.1f} ms; {load()}")
 
 
+def first_mbs_section(data_dir: Path) -> None:
+    """``cranksim warm`` into an empty numba cache, a server started on it, its first MBS job at once."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(data_dir / "numba-cache")}
+    started = time.perf_counter()
+    warm = subprocess.run([*cranksim_command(), "warm"], env=env, capture_output=True, text=True, timeout=600)
+    warm_s = time.perf_counter() - started
+    print(f"\nfirst MBS job after make run on a fresh clone (empty numba cache; {load()}):")
+    print(f"  cranksim warm: {warm_s:.1f} s ({warm.stdout.strip() or warm.stderr.strip()[-200:]})")
+    started = time.perf_counter()
+    with Server(data_dir / "first", workers=2, env={"NUMBA_CACHE_DIR": env["NUMBA_CACHE_DIR"]}) as server, \
+            httpx.Client(base_url=server.url, timeout=60) as client:
+        up_s = time.perf_counter() - started
+        elapsed, job = submit_to_result(client, {"model": "mbs", "spec": to_dict(preset("thesis-2cyl-gas"))})
+    assert job["status"] == "succeeded", job["message"]
+    timings = {k: round(v, 3) for k, v in job["timings"].items()}
+    print(f"  server answering after {up_s:.2f} s; first MBS job submit to result {elapsed:.2f} s"
+          f" ({'meets' if elapsed < FIRST_MBS_TARGET_S else 'MISSES'} the {FIRST_MBS_TARGET_S:g} s goal), timings"
+          f" {timings} s")
+
+
 def _solve(_=None) -> float:
     started = time.perf_counter()
     run_model("mbs", preset("thesis-2cyl-gas"))
@@ -251,43 +280,64 @@ def api_sweep(client: httpx.Client, name: str) -> tuple[float, dict]:
     return elapsed, scalars
 
 
+def point_ms(scalars: dict) -> float:
+    """Median time of one point in its process (rows' wall_s), ms."""
+    return statistics.median(row["wall_s"] for row in scalars["rows"]) * 1e3
+
+
+def sweep_runs(client: httpx.Client, spec, dask_client: httpx.Client | None) -> dict[str, list[tuple[float, float]]]:
+    """(seconds, median point ms) of each run: serial in this process, API on the pool, API on Dask, alternately."""
+    runs = {"serial": [], "pool": [], "dask": []}
+    for k in range(SWEEP_REPEATS):  # alternately, so that all see the same load of the machine
+        started = time.perf_counter()
+        serial = run_sweep(spec, SweepOptions(**{**sweep_options(), "executor": "serial"}))
+        runs["serial"].append((time.perf_counter() - started, point_ms(serial.scalars)))
+        assert serial.scalars["succeeded"] == SWEEP_POINTS
+        api_s, scalars = api_sweep(client, f"sweep {k} {time.time()}")
+        assert scalars["executor"] == "process", scalars["executor"]
+        runs["pool"].append((api_s, point_ms(scalars)))
+        if dask_client is not None:
+            dask_s, scalars = api_sweep(dask_client, f"dask {k} {time.time()}")
+            assert scalars["executor"] == "dask", scalars["executor"]
+            runs["dask"].append((dask_s, point_ms(scalars)))
+    return runs
+
+
 def sweep_section(client: httpx.Client, data_dir: Path) -> None:
     spec = preset("thesis-2cyl-gas")
     run_model("mbs", spec)  # warm-up of this process
-    serial_runs, api_runs = [], []
-    for k in range(SWEEP_REPEATS):  # alternately, so that both see the same load of the machine
-        started = time.perf_counter()
-        serial = run_sweep(spec, SweepOptions(**{**sweep_options(), "executor": "serial"}))
-        serial_runs.append(time.perf_counter() - started)
-        assert serial.scalars["succeeded"] == SWEEP_POINTS
-        api_s, scalars = api_sweep(client, f"sweep {k} {time.time()}")
-        api_runs.append(api_s)
-    serial_s, api_s = min(serial_runs), min(api_runs)
-    ratio = serial_s / api_s
-    cores = free_cores(serial_s / SWEEP_POINTS)
     print(f"\nsweep of {SWEEP_POINTS} MBS steady states, thesis-2cyl-gas (submit to result; best of {SWEEP_REPEATS},"
-          f" run alternately):")
-    print(f"  serial, this process        : {serial_s:6.2f} s = {60.0 * SWEEP_POINTS / serial_s:6.1f} points/min"
-          f" (runs {', '.join(f'{t:.2f}' for t in serial_runs)} s)")
-    print(f"  API, pool of {scalars['workers']} in the job   : {api_s:6.2f} s = {60.0 * SWEEP_POINTS / api_s:6.1f}"
-          f" points/min (runs {', '.join(f'{t:.2f}' for t in api_runs)} s), executor {scalars['executor']}:"
-          f" {ratio:.2f}x the serial throughput ({'meets' if ratio >= SWEEP_TARGET_RATIO else 'MISSES'} the"
-          f" {SWEEP_TARGET_RATIO:g}x goal)")
-    print(f"  cores free for this run (2 forked processes solving at once): {cores:.2f} of 2")
+          f" run alternately; {load()}):")
     try:
         from dask.distributed import LocalCluster
     except ImportError:
         print("  Dask: skipped (dask.distributed is not installed)")
-        return
-    with LocalCluster(n_workers=SWEEP_WORKERS, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
-        env = {"CRANKSIM_DASK_SCHEDULER": cl.scheduler_address}
-        with Server(data_dir / "dask", workers=2, env=env) as server, \
+        runs = sweep_runs(client, spec, None)
+    else:
+        with LocalCluster(n_workers=SWEEP_WORKERS, threads_per_worker=1, processes=True, dashboard_address=None,
+                          preload=[DASK_PRELOAD]) as cl, \
+                Server(data_dir / "dask", workers=2, env={"CRANKSIM_DASK_SCHEDULER": cl.scheduler_address}) as server, \
                 httpx.Client(base_url=server.url, timeout=60) as dask_client:
-            for run in ["first run (workers cold)"] + [f"warm run {k + 1}" for k in range(SWEEP_REPEATS)]:
-                dask_s, scalars = api_sweep(dask_client, f"dask {run} {time.time()}")
-                print(f"  API, Dask LocalCluster of {SWEEP_WORKERS} processes, {run}: {dask_s:6.2f} s ="
-                      f" {60.0 * SWEEP_POINTS / dask_s:6.1f} points/min, executor {scalars['executor']}:"
-                      f" {serial_s / dask_s:.2f}x the serial throughput")
+            api_sweep(dask_client, f"dask warm-up {time.time()}")  # the Dask server's forkserver and spares started
+            runs = sweep_runs(client, spec, dask_client)
+    serial_s = min(t for t, _ in runs["serial"])
+    cores = free_cores(serial_s / SWEEP_POINTS)
+    labels = {"serial": "serial, this process", "pool": f"API, pool of {SWEEP_WORKERS} in the job",
+              "dask": f"API, Dask LocalCluster of {SWEEP_WORKERS} processes"}
+    for kind, values in runs.items():
+        if not values:
+            continue
+        best = min(t for t, _ in values)
+        line = (f"  {labels[kind]:<38}: {best:6.2f} s = {60.0 * SWEEP_POINTS / best:6.1f} points/min (runs"
+                f" {', '.join(f'{t:.2f}' for t, _ in values)} s; a point {', '.join(f'{p:.0f}' for _, p in values)}"
+                f" ms in its process)")
+        if kind != "serial":
+            ratio = serial_s / best
+            line += f": {ratio:.2f}x the serial throughput"
+            if kind == "pool":
+                line += f" ({'meets' if ratio >= SWEEP_TARGET_RATIO else 'MISSES'} the {SWEEP_TARGET_RATIO:g}x goal)"
+        print(line)
+    print(f"  cores free for this run (2 forked processes solving at once): {cores:.2f} of 2; {load()}")
 
 
 def main() -> None:
@@ -295,11 +345,21 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=50)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--no-sweep", action="store_true", help="skip the sweep section")
+    parser.add_argument("--only", choices=("latency", "sweep", "first"), help="run only that section")
     args = parser.parse_args()
     spec = to_dict(preset("thesis-4cyl-gas"))
     with tempfile.TemporaryDirectory() as tmp, Server(Path(tmp) / "data", workers=args.workers) as server:
         with httpx.Client(base_url=server.url, timeout=30) as client:
             wait_all(client, [client.post("/api/jobs", json={"model": "kinetostatic", "spec": spec}).json()["id"]])
+            if args.only == "sweep":
+                sweep_section(client, Path(tmp))
+                return
+            if args.only == "latency":
+                submit_to_result_section(client)
+                return
+            if args.only == "first":
+                first_mbs_section(Path(tmp))
+                return
             idle = idle_overhead(client, spec)
             print(f"cranksim serve on {server.url}, {args.workers} workers, kinetostatic thesis-4cyl-gas")
             print(f"\nidle pool, {IDLE_JOBS} jobs one at a time (submit -> worker running):")
@@ -313,6 +373,7 @@ def main() -> None:
             if not args.no_sweep:
                 sweep_section(client, Path(tmp))
             concurrent(client, server.url, spec, args.jobs)
+            first_mbs_section(Path(tmp))
 
 
 if __name__ == "__main__":

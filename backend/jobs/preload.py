@@ -7,6 +7,8 @@ then holds everything a job needs before it forks the first worker.
 3. The numba kernels of the MBS when numba's cache holds them (about 0.3 s, once per server): every worker
    then runs the compiled path at once. When the cache is cold they compile in the background instead of
    here, where they would hold up every job for 20-30 s (:mod:`backend.jobs.kernels`).
+4. With ``CRANKSIM_DASK_SCHEDULER`` set, ``dask.distributed`` (0.4-0.6 s to import, more than a sweep's
+   connection to the scheduler, which takes ~15 ms): a sweep's job would otherwise import it every time.
 
 Nothing here may raise: the forkserver survives only an ImportError of its preload modules.
 """
@@ -20,12 +22,21 @@ guard_forkserver()
 
 
 def _warm() -> None:
+    import os
+
     from backend.jobs.kernels import start_compiling
     from backend.jobs.worker import warm_models
     from engines.cranktrain_mbs.warmup import kernels_cached, warm
     from engines.mbs.integrator import numba_available
 
     warm_models()
+    from engines.studies.executors import DASK_ENV
+
+    if os.environ.get(DASK_ENV, "").strip():
+        try:
+            import dask.distributed  # noqa: F401 - imported for the workers forked from here
+        except ImportError:
+            pass  # the sweep refuses with its own message
     if kernels_cached():
         warm()
     elif numba_available():

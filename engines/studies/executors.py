@@ -8,6 +8,9 @@ The processes of a local pool die with the process that started them, however it
 signal, :func:`die_with_parent`, armed in each one before its first point). They start by ``spawn`` (a fresh
 interpreter: safe anywhere); a job server's worker, a fork of a process that holds the engines and compiled
 kernels, asks for ``fork`` instead (:func:`configure_pool`), so its pool starts in milliseconds.
+
+A Dask worker started with ``--preload engines.studies.executors`` (or ``preload=[...]`` of a ``LocalCluster``)
+imports the engines and loads the compiled kernels when it starts (:func:`dask_setup`), not in its first point.
 """
 
 from __future__ import annotations
@@ -42,6 +45,17 @@ def die_with_parent(parent_pid: int) -> None:
         pass  # no prctl: the pool ends with its parent's normal exit only
     if os.getppid() != parent_pid:
         os._exit(ORPHAN_EXIT)
+
+
+def dask_setup(worker=None) -> None:
+    """Dask's preload hook: import every model and load the MBS kernels from numba's cache if it holds them
+    (never compile here: that would hold the worker's start for 20-30 s; its first MBS point compiles then)."""
+    from engines.cranktrain_mbs.warmup import kernels_cached, warm
+    from engines.models import available_models
+
+    available_models()
+    if kernels_cached():
+        warm()
 
 
 class WorkerDied(RuntimeError):

@@ -131,3 +131,20 @@ def test_cancelling_an_api_sweep_ends_its_pool(tmp_path, spec):
             time.sleep(0.05)
         assert not any(alive(p) for p in pool), "pool processes outlived the cancelled sweep"
     assert os.getpid() not in pool
+
+
+def test_with_a_dask_scheduler_the_forkserver_holds_dask_distributed():
+    """The forkserver's preload imports dask.distributed when CRANKSIM_DASK_SCHEDULER is set (a sweep's job would
+    import it each time, 0.4-0.6 s), and not otherwise."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("dask.distributed")
+    script = "import sys, backend.jobs.preload; print('distributed' in sys.modules)"
+    root = Path(__file__).resolve().parents[2]
+    env = {k: v for k, v in os.environ.items() if k != "CRANKSIM_DASK_SCHEDULER"}
+    for address, expected in (("tcp://127.0.0.1:1", "True"), (None, "False")):
+        run_env = dict(env, CRANKSIM_DASK_SCHEDULER=address) if address else env
+        out = subprocess.run([sys.executable, "-c", script], cwd=root, env=run_env, capture_output=True, text=True,
+                             timeout=120)
+        assert out.stdout.strip() == expected, out.stderr[-2000:]

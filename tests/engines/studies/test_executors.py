@@ -71,14 +71,28 @@ def test_forked_pool_gives_the_serial_numbers(serial, monkeypatch):
 
 
 def test_sweep_on_a_dask_cluster_of_processes(serial, monkeypatch):
-    """Two Dask worker processes behind a scheduler on a TCP port: points and results cross process boundaries."""
+    """Two Dask worker processes behind a scheduler on a TCP port: points and results cross process boundaries.
+    Preloaded with ``engines.studies.executors`` (as compose.yaml's workers), each has imported the engines and
+    loaded the kernels numba's cache holds before its first point."""
     distributed = pytest.importorskip("dask.distributed")
+
+    def worker_state() -> tuple:  # nested: pickled by value, the workers cannot import this test module
+        import os
+        import sys
+
+        imported = "engines.models" in sys.modules  # before the import below
+        from engines.cranktrain_mbs.warmup import is_warm, kernels_cached
+
+        return os.getpid(), imported, is_warm(), kernels_cached()
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  protocol="tcp", host="127.0.0.1") as cluster:
+                                  protocol="tcp", host="127.0.0.1", preload=["engines.studies.executors"]) as cluster:
         monkeypatch.setenv(executors.DASK_ENV, cluster.scheduler_address)
         with distributed.Client(cluster) as client:
-            pids = set(client.run(lambda: __import__("os").getpid()).values())
+            states = list(client.run(worker_state).values())
         result = run_sweep(preset("thesis-2cyl-gas"), analytic_options())
+    pids = {state[0] for state in states}
     assert len(pids) == 2 and not pids & {__import__("os").getpid()}
+    assert all(imported and warm == cached for _, imported, warm, cached in states), states
     assert result.ok and result.scalars["executor"] == "dask" and result.scalars["workers"] == 2
     assert irregularity(result) == serial
