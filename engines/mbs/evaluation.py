@@ -7,8 +7,13 @@ Modified Newton builds the iteration matrix at some iterations and evaluates onl
 all the others. A lean residual (``derivatives=False``, the default of ``simulate(lean_residual=True)``)
 neither zeroes nor fills the blocks that only the matrix needs (constraint Hessians and time derivatives,
 force Jacobians, the Fourier laws' slopes): the same residual, to the bit, for a fraction of the work.
-``derivatives=True`` without ``build`` is the full evaluation of before (kept reachable for the bench,
-``bench/bench_mbs_scaling.py``).
+``derivatives=True`` without ``build`` is the full evaluation of before (``simulate(lean_residual=False)``).
+
+Compile time (cold numba cache, ``advance`` + ``_recover`` + ``advance_batch``, 2 loaded cores): 26 s, of which
+``_evaluate`` with its inlined element kernels is compiled once and optimized again by LLVM in each of the three
+callers. Compiling the element kernels as functions of their own instead of inlining them (``register_jitable``
+without ``inline``) cuts that to 18 s but costs 3-5 % per step (8 cylinders, the same run), so they stay inlined;
+run-time loop bounds instead of the constant 6 (no unrolling) made it slower to compile (36 s).
 """
 
 from __future__ import annotations

@@ -10,14 +10,21 @@ collects it from the assembly tables, ``choose_layout`` orders the unknowns and 
    (the multipliers of its fixed joint); repeated while the border is small;
 2. reverse Cuthill-McKee (``scipy.sparse.csgraph``) on the rest gives the band block, of ``kl``
    sub- and ``ku`` super-diagonals in the unsymmetric pattern;
-3. of the candidates (border sizes 0, 1, 2 ... hubs) the cheapest by ``layout_cost`` is compared with
-   the dense factorization, and the band wins when it is ``BANDED_GAIN`` times cheaper.
+3. of the candidates (border sizes 0, 1, 2 ... hubs, ``layout_candidates``) the cheapest by ``layout_cost``
+   is compared with the dense factorization, and the band wins when it is ``BANDED_GAIN`` times cheaper.
+   ``layout_cost`` counts the trips of the loops of ``banded``'s kernels (solve, and a share of one
+   factorization) and weighs them by their measured time per trip (``SOLVE_NS``, ``FACTOR_NS``).
 
-Which systems get which: chains and trees of bodies, possibly all jointed to a few hub bodies —
-cranktrains from about 4 cylinders on (thesis-4cyl-gas: N = 50, band 44 of bandwidth 13, border 6),
-shafts of many disks, long linkages — get the bordered band; small systems (slider-crank, four-bar,
-pendulum, 1-2 cylinders: N < ~35) and systems whose bodies are cross-linked far beyond a chain get
-the dense LU. ``MultibodySystem.assemble(structure=...)`` forces either (``constants.STRUCTURES``).
+Which systems get which (the bench's engines, thesis geometry, and the presets, as measured in
+``bench/bench_mbs_scaling.py``): cranktrains from 4 cylinders on, inline or V with shared pins, and the
+layout presets but the V-twin and the inline three, get the bordered band (thesis-4cyl-gas: N = 50, band
+39 of bandwidth 10 + 10, border 11, the engine block and its neighbours; 16 cylinders: N = 182, band 176,
+border 6), as do shafts of many disks and long linkages; small systems (slider-crank, four-bar, pendulum,
+cranktrains of 1 and 2 cylinders, the example inline three and V-twin, whose bands span a third of N or
+more) and systems whose bodies are cross-linked far beyond a chain (every rotor coupled to every other)
+get the dense LU, where a band gains nothing. The 2-cylinder
+cranktrain (N = 28) is the break-even: both layouts cost the same there. ``MultibodySystem.assemble(
+structure=...)`` forces either (``constants.STRUCTURES``).
 
 ``factorize`` is the numpy path's factorization in that layout (LAPACK ``dgbtrf``/``dgbtrs`` for the
 band, the same Schur complement as ``banded.bordered_factor``). When the band block is singular
@@ -44,10 +51,17 @@ from .constants import (
     STRUCTURES,
 )
 
-SOLVES_PER_FACTORIZATION = 30  # Modified Newton: linear solves per factorization assumed by the cost
-# (cranktrain runs: 100-150; lower weighs the factorization more, as in runs with frequent refreshes).
-BANDED_GAIN = 2.0  # The band layout must be estimated this many times cheaper than dense (its loops
-# cost more per flop: band limits, the permutation, the border).
+SOLVES_PER_FACTORIZATION = 100  # Modified Newton: linear solves per factorization assumed by the cost
+# (cranktrain runs at 400 steps/rev: 120-160, a 1-cylinder one 2500; lower weighs the factorization more).
+# Cost of the compiled kernels of ``banded`` per loop trip [ns], fitted (non-negative least squares on the
+# relative error) to their timings on the real iteration matrices of the bench's engines, every candidate
+# layout (``python -m bench.bench_mbs_scaling --calibrate`` measures them again and prints the fit):
+# solve rms 5 % (max 19 %), factorization rms 14 %. Only their ratios matter to the choice.
+SOLVE_NS = (0.46, 0.76, 0.51, 10.6)  # per (dense k^2, band trip, border nb k, unknown N)
+FACTOR_NS = (0.083, 0.147, 0.19, 0.021, 53.0)  # per (dense k^3, band trip, border column's band trip,
+# Schur nb k^2, unknown N)
+BANDED_GAIN = 1.05  # The band layout must be estimated this many times cheaper than dense (a margin for
+# the fit's error; dense pivots over the whole matrix, the band only within it).
 MAX_BORDER_FRACTION = 0.25  # Largest border tried, as a fraction of N.
 
 
@@ -117,17 +131,32 @@ def iteration_pattern(assembly):
     return np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64)
 
 
-def dense_cost(N):
-    """Flops of one solve plus a share of one factorization, dense."""
-    return 2.0 * N * N + (2.0 / 3.0) * N**3 / SOLVES_PER_FACTORIZATION
+def band_trips(nb, kl, ku):
+    """Inner-loop trips of ``banded.band_solve`` and (at most) of ``banded.band_factor``: ``(solve, factor)``."""
+    j = np.arange(nb)
+    below = np.minimum(kl, nb - 1 - j)
+    return int(below.sum() + np.minimum(kl + ku, j).sum()), int((below * np.minimum(kl + ku, nb - 1 - j)).sum())
+
+
+def cost_terms(nb, kl, ku, k):
+    """Loop trips of one solve and one factorization in the bordered band layout, the factors of
+    ``SOLVE_NS`` and ``FACTOR_NS``: two float arrays."""
+    solve, factor = band_trips(nb, kl, ku)
+    N = nb + k
+    return (np.array([k * k, solve, nb * k, N], dtype=float),
+            np.array([k**3, factor, k * solve, nb * k * k, N], dtype=float))
 
 
 def layout_cost(nb, kl, ku, k):
-    """Flops of one solve plus a share of one factorization in the bordered band layout."""
-    w = kl + ku
-    solve = 2.0 * nb * (kl + w) + 4.0 * nb * k + 2.0 * k * k
-    factor = 2.0 * nb * kl * w + k * 2.0 * nb * (kl + w) + 2.0 * nb * k * k + (2.0 / 3.0) * k**3
-    return solve + factor / SOLVES_PER_FACTORIZATION
+    """Estimated time [ns] of one solve plus ``1 / SOLVES_PER_FACTORIZATION`` of a factorization in the
+    bordered band layout (``banded``; dense: ``nb = 0``, ``k = N``), from the trips of its loops."""
+    solve, factor = cost_terms(nb, kl, ku, k)
+    return float(np.dot(SOLVE_NS, solve) + np.dot(FACTOR_NS, factor) / SOLVES_PER_FACTORIZATION)
+
+
+def dense_cost(N):
+    """``layout_cost`` of the dense LU of N unknowns."""
+    return layout_cost(0, 0, 0, N)
 
 
 def _bandwidths(rows, cols, pos, nb):
@@ -187,17 +216,13 @@ def _candidate(graph, hubs, elements, multipliers, n, rows, cols):
     pos = np.empty(N, dtype=np.int64)
     pos[order] = np.arange(N)
     kl, ku = _bandwidths(rows, cols, pos, nb)
-    return layout_cost(nb, kl, ku, N - nb), pos, nb, kl, ku
+    return pos, nb, kl, ku
 
 
-def choose_layout(assembly, structure=STRUCTURE_AUTO) -> Layout:
-    """The layout of the iteration matrix of ``assembly`` (module docstring)."""
-    if structure not in STRUCTURES:
-        raise ValueError(f"structure must be one of {STRUCTURES}, got {structure!r}")
+def layout_candidates(assembly) -> list[Layout]:
+    """The bordered band layouts of ``assembly`` with 0, 1, 2 ... hubs on the border (module docstring)."""
     n = assembly.n
     N = n + assembly.m
-    if structure == STRUCTURE_DENSE:
-        return Layout.dense(N, "dense requested")
     rows, cols = iteration_pattern(assembly)
     elements, multipliers = _element_bodies(assembly)
     bodies = n // 3
@@ -207,22 +232,33 @@ def choose_layout(assembly, structure=STRUCTURE_AUTO) -> Layout:
     graph = (graph > 0).astype(np.int8).tocsr()
     degree = np.asarray(graph.sum(axis=1)).ravel()
     hubs: list[int] = []
-    best = _candidate(graph, hubs, elements, multipliers, n, rows, cols)
+    found = [_candidate(graph, hubs, elements, multipliers, n, rows, cols)]
     while 3 * (len(hubs) + 1) < MAX_BORDER_FRACTION * N and len(hubs) + 1 < bodies:
         hub = int(np.argmax(np.where(np.isin(np.arange(bodies), hubs), -1, degree)))
         if degree[hub] <= 2:  # a path: nothing left to gain
             break
         degree[graph.indices[graph.indptr[hub] : graph.indptr[hub + 1]]] -= 1
         hubs.append(hub)
-        candidate = _candidate(graph, hubs, elements, multipliers, n, rows, cols)
-        if candidate[0] < best[0]:
-            best = candidate
-    cost, pos, nb, kl, ku = best
+        found.append(_candidate(graph, hubs, elements, multipliers, n, rows, cols))
+    return [Layout(STRUCTURE_BANDED, pos, nb, kl, ku, N - nb, f"{h} hubs on the border")
+            for h, (pos, nb, kl, ku) in enumerate(found)]
+
+
+def choose_layout(assembly, structure=STRUCTURE_AUTO) -> Layout:
+    """The layout of the iteration matrix of ``assembly`` (module docstring)."""
+    if structure not in STRUCTURES:
+        raise ValueError(f"structure must be one of {STRUCTURES}, got {structure!r}")
+    N = assembly.n + assembly.m
+    if structure == STRUCTURE_DENSE:
+        return Layout.dense(N, "dense requested")
+    best = min(layout_candidates(assembly), key=lambda c: layout_cost(c.nb, c.kl, c.ku, c.k))
+    cost = layout_cost(best.nb, best.kl, best.ku, best.k)
+    nb, kl, ku = best.nb, best.kl, best.ku
     note = (f"N = {N}: band {nb} (kl = {kl}, ku = {ku}) + border {N - nb}, estimated {dense_cost(N) / cost:.1f}x"
             " cheaper than dense")
     if structure == STRUCTURE_AUTO and cost * BANDED_GAIN > dense_cost(N):
         return Layout.dense(N, f"dense: {note} (below {BANDED_GAIN:g}x)")
-    return Layout(STRUCTURE_BANDED, pos, nb, kl, ku, N - nb, f"banded: {note}")
+    return Layout(STRUCTURE_BANDED, best.pos, nb, kl, ku, N - nb, f"banded: {note}")
 
 
 def dense_lu(S):

@@ -10,13 +10,14 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from engines.description.cranktrain import Crankshaft, Cylinder
 from engines.mbs import GROUND, MultibodySystem, RevoluteJoint, RigidBody, RotationalSpringDamper, banded, simulate
 from engines.mbs.batch import simulate_batch
-from engines.mbs.structure import Factorization, Layout, SingularSystemError
+from engines.mbs.structure import Factorization, Layout, SingularSystemError, band_trips, dense_cost, layout_cost
 from engines.presets import preset
 
 from .compiled_path import requires_compiled
-from .mbs_models import four_bar
+from .mbs_models import four_bar, pendulum, slider_crank
 
 try:  # the cranktrain package is being restructured; either layout of it will do
     from engines.cranktrain_mbs import MbsOptions, build_model
@@ -173,3 +174,36 @@ def test_batch_runs_in_the_band_layout():
         single = simulate(asm, 60 * h, h, path="compiled")
         assert res.status == "success"
         assert_allclose(res.q, single.q, rtol=0, atol=1e-14)
+
+
+def test_band_trips_count_the_kernel_loops():
+    # nb = 5, kl = 1, ku = 1: below the diagonal 1 + 1 + 1 + 1 + 0, above min(2, j) = 0 + 1 + 2 + 2 + 2;
+    # factorization: min(1, 4 - j) * min(2, 4 - j) = 2 + 2 + 2 + 1 + 0
+    assert band_trips(5, 1, 1) == (11, 7)
+    assert band_trips(0, 0, 0) == (0, 0)
+    assert layout_cost(0, 0, 0, 40) == dense_cost(40)
+    assert layout_cost(200, 10, 10, 6) < dense_cost(206) / 2  # a long narrow band
+
+
+def _inline(cylinders):
+    """thesis-4cyl-gas with its cylinders repeated along the shaft (one throw each, 90 mm apart, default sections)."""
+    spec = preset("thesis-4cyl-gas")
+    phases = [(360.0 + 720.0 * k / cylinders) % 720.0 for k in range(cylinders)]
+    return spec.with_changes(cylinders=tuple(Cylinder(tdc_deg=f % 360.0, firing_deg=f, axial_position_m=0.09 * k)
+                                             for k, f in enumerate(phases)), crankshaft=Crankshaft())
+
+
+def test_inline_cranktrains_get_the_band_small_systems_the_dense_lu():
+    """The choice of ``choose_layout`` for the sizes bench_mbs_scaling measures (there the band is the faster
+    from 4 cylinders on, dense below)."""
+    for cylinders in (4, 6, 8, 12, 16):
+        spec = _inline(cylinders)
+        layout = build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout
+        assert layout.kind == "banded", (cylinders, layout.note)
+        assert layout.k <= 0.25 * layout.size and layout.kl + layout.ku <= 30, layout.note
+    spec = preset("example-v8-crossplane")  # shared pins
+    assert build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout.kind == "banded"
+    spec = preset("thesis-1cyl-gas")
+    assert build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout.kind == "dense"
+    for system in (slider_crank(100.0), pendulum(0.3), four_bar(), _rotor_web()):
+        assert system.assemble().layout.kind == "dense", system.assemble().layout.note
