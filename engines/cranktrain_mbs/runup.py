@@ -15,7 +15,7 @@ from engines.cranktrain_mbs.assembly import (
     build_model,
     shaft_histories,
 )
-from engines.cranktrain_mbs.drivetrain import chain_scalars, load_body
+from engines.cranktrain_mbs.drivetrain import chain_scalars, dissipated_power_w, has_dampers, load_body
 from engines.cranktrain_mbs.options import MbsOptions, RunupOptions
 from engines.cranktrain_mbs.steady import initial_speed_rad_s, progress_adapter
 from engines.description.cranktrain import Cranktrain
@@ -56,10 +56,11 @@ class Drive:
         """The ramp speed w_r(t) [rad/s]."""
         return self.w_from + self.slope * min(max(t, 0.0), self.duration)
 
-    def moment(self, spec: Cranktrain, speed_rpm: float) -> Moment:
-        """The drive on the load body with the mean gas moment of ``speed_rpm`` fed forward."""
+    def moment(self, spec: Cranktrain, speed_rpm: float, dissipated_nm: float = 0.0) -> Moment:
+        """The drive on the load body with the mean gas moment of ``speed_rpm`` and the moment the chain's dampers
+        take (``dissipated_nm``, :func:`dissipated_moment_nm`) fed forward."""
         mean = float(mean_gas_moment_nm(spec, speed_rpm).sum())
-        value = -mean + self.inertia * self.slope + self.damping * self.w_from
+        value = -mean + dissipated_nm + self.inertia * self.slope + self.damping * self.w_from
         return Moment("load", body=load_body(spec), value=value, damping=self.damping,
                       law=Ramp(slope=self.damping * self.slope, until=self.duration))
 
@@ -80,8 +81,19 @@ def make_drive(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Dr
     return Drive(w_from, (w_to - w_from) / duration_s, duration_s, inertia, damping)
 
 
+def dissipated_moment_nm(model, drive: Drive, sim) -> float:
+    """The energy the chain's dampers took from the motion in ``sim`` over the angle crank 1 turned [Nm]:
+    :func:`engines.cranktrain_mbs.drivetrain.dissipated_power_w` with the absolute dampers about the ramp speed."""
+    power = dissipated_power_w(model.chain, sim, None)  # absolute dampers: d w^2 ...
+    ramp = drive.w_from + drive.slope * np.minimum(sim.t, drive.duration)
+    for body, d in model.chain.absolute:
+        power -= d * ramp * sim.velocity(body)  # ... less d w_r w
+    turned = float(sim.coordinate("crank1")[-1] - sim.coordinate("crank1")[0])
+    return float(np.trapezoid(power, sim.t)) / turned if turned > 0.0 else 0.0
+
+
 def _runup_model(spec: Cranktrain, omega0: float, shaft: MbsOptions, options: RunupOptions, drive: Drive | None,
-                 gas_rpm: float, feed_rpm: float):
+                 gas_rpm: float, feed_rpm: float, dissipated_nm: float = 0.0):
     """The run-up's model with the gas curve of ``gas_rpm`` and (drive) the mean gas moment of ``feed_rpm`` fed
     forward; the absolute dampers about the ramp speed (drive) or to the block (reduced load)."""
     gas_spec = spec.with_changes(speed_rpm=gas_rpm)
@@ -89,7 +101,7 @@ def _runup_model(spec: Cranktrain, omega0: float, shaft: MbsOptions, options: Ru
         mean = float(mean_gas_moment_nm(spec).sum())
         load = Moment("load", body=load_body(spec), value=-options.load_fraction * mean)
         return build_model(gas_spec, omega0, shaft, load=load)
-    model = build_model(gas_spec, omega0, shaft, load=drive.moment(spec, feed_rpm),
+    model = build_model(gas_spec, omega0, shaft, load=drive.moment(spec, feed_rpm, dissipated_nm),
                         absolute_reference_rad_s=drive.w_from)
     forces = model.system.forces
     for body, d in model.chain.absolute:  # d (w_from - omega) -> d (w_r(t) - omega)
@@ -191,25 +203,26 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     step, warnings, step_scalars = runup_step(spec, options)
     model = _runup_model(spec, omega0, shaft, options, drive, options.speed_from_rpm, options.speed_from_rpm)
     speed_dependent = spec.gas.kind != "none" and len(gas_knot_speeds(spec)) > 1
+    dissipates = drive is not None and has_dampers(model.chain)
     stop_rpm = max(options.speed_to_rpm, options.speed_from_rpm)
 
     started = time.perf_counter()
-    if not speed_dependent:
+    if not speed_dependent and not dissipates:
         sim = simulate(model.system, duration, step, rho_inf=options.rho_inf, path=options.path,
                        progress=progress_adapter(progress, "run-up", duration))
         parts = [sim]
     else:
         assembly = model.system.assemble()
         mean = float(rpm_to_rad_s(options.speed_from_rpm))  # the start's mean speed (omega0: at angle 0)
-        parts, t, omega, previous = [], 0.0, mean, mean
+        parts, t, omega, previous, dissipated = [], 0.0, mean, mean, 0.0
         while t < duration * (1.0 - 1e-12):
             expected = omega + (omega - previous) if len(parts) > 1 else omega  # in the coming revolution
             span = min(2.0 * math.pi / max(omega, 1e-9), duration - t)
             nsteps = max(1, round(span / step))
             end = duration if duration - t - nsteps * step < 0.5 * step else t + nsteps * step
             ramp = float(rad_s_to_rpm(drive.speed(0.5 * (t + end)))) if drive else 0.0
-            gas = _runup_model(spec, omega0, shaft, options, drive, float(rad_s_to_rpm(max(expected, 1e-3))),
-                               ramp).system.assemble()
+            gas_rpm = float(rad_s_to_rpm(max(expected, 1e-3))) if speed_dependent else options.speed_from_rpm
+            gas = _runup_model(spec, omega0, shaft, options, drive, gas_rpm, ramp, dissipated).system.assemble()
             segment = assembly.with_parameters(f_par=gas.f_par, f_ldata=gas.f_ldata)
             if parts:
                 segment = segment.with_parameters(q0=parts[-1].q[-1], v0=parts[-1].v[-1])
@@ -221,6 +234,8 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
             # the revolution's mean speed (the speed at its end carries the cyclic fluctuation at one phase)
             turned = float(sim.coordinate("crank1")[-1] - sim.coordinate("crank1")[0])
             previous, omega, t = omega, turned / (end - t), end
+            if dissipates:  # fed forward in the next revolution
+                dissipated = dissipated_moment_nm(model, drive, sim)
             if options.mode == "reduced_load" and rad_s_to_rpm(omega) >= stop_rpm:
                 break
         sim = _concatenate(parts) if parts[-1].success else parts[-1]

@@ -6,8 +6,9 @@ Tolerance on the ramp (``runup.RAMP_TOLERANCE``, 0.5 % of the ramp speed, and he
 sweeps in one working cycle): a run-up reads each amplitude over one working cycle, over which the speed moves by
 ``rate x cycle time`` (95-110 rpm in these runs); a cycle mean speed within 5 % of that spread sits where the ramp
 puts it to within the run-up's own speed resolution. The drive (``runup.Drive``) feeds the mean gas moment at the
-ramp speed and the rigid shaft's acceleration forward and damps the rest with D = 20 J / s; what is left is the
-mean moment the vibration takes (dampers, friction), divided by D.
+ramp speed, the rigid shaft's acceleration and the moment the dampers took in the last revolution forward and damps
+the rest with D = 20 J / s; what is left is the change of that moment from one revolution to the next and the
+vibration's stored energy, over D.
 """
 
 import math
@@ -92,9 +93,9 @@ def test_shared_pins_run_up_through_the_model_table():
 def test_dual_mass_flywheel_run_up_follows_its_ramp():
     """example-i4-dual-mass-flywheel 1000-2000 rpm at 1000 rpm/s: the load acts on the driveline behind the clutch
     and the arc spring. Before issue 14's fix the drive ended 190 rpm below the ramp (1507 of 1700 rpm: the
-    absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 2.2 rpm (0.17 %,
-    2.3 % of a cycle's sweep) in the second cycle, where the arc-spring mode still rings from the start; then
-    below 1 rpm."""
+    absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 3.3 rpm (0.26 %,
+    3.5 % of a cycle's sweep) in the second cycle, where the arc-spring mode still rings from the start; then
+    below 0.7 rpm."""
     spec = preset(DMF)
     options = RunupOptions(speed_from_rpm=1000, speed_to_rpm=2000, rate_rpm_per_s=1000)
     result = run_mbs_runup(spec, options)
@@ -112,7 +113,7 @@ def test_dual_mass_flywheel_run_up_follows_its_ramp():
 def test_mendes_run_up_follows_its_ramp():
     """mendes-2008-i6-diesel 1000-2500 rpm at 2000 rpm/s: scaled gas whose mean moment falls from 1070 Nm at
     2200 rpm to 556 Nm at 2500 rpm, absolute dampers at six throws. Before: the run ended at 2000 rpm. Measured:
-    largest error 1.4 rpm (0.06 %) at 2250 rpm, after the order-6 resonance (2160 rpm) took its damping energy."""
+    largest error 1.0 rpm (0.04 %) at 2360 rpm, where the gas moment falls fastest."""
     spec = preset(MENDES)
     options = RunupOptions(speed_from_rpm=1000, speed_to_rpm=2500, rate_rpm_per_s=2000)
     result = run_mbs_runup(spec, options)
@@ -161,10 +162,11 @@ def test_dual_mass_flywheel_run_up_passes_its_resonance_on_the_stops():
     dynamometer). The arc-spring mode meets order 2 at 244 rpm on the first stage and 515 rpm on the second
     (hand-built chains); its twist swings onto the end stop (33 deg), which stiffens the spring (hardening: the
     resonance bends to higher speeds), until it jumps down above the second stage's critical speed and below the
-    stop's (1008 rpm); above, the dual-mass flywheel isolates. Measured: twist up to 36.1 deg (the stop 3.1 deg
-    deep, 1500 Nm) at 410 rpm, twist amplitude 27.7 deg at 724 rpm, 16.5 at 751, 2.8 deg at 967 rpm with 53 Nm
-    against crank 1's 287 Nm. In the resonance the vibration takes and gives back up to ~150 Nm of mean moment:
-    the cycle mean speeds leave the ramp by up to 2.1 % there, and the result warns."""
+    stop's (1008 rpm); above, the dual-mass flywheel isolates. Measured: twist up to 36.0 deg (the stop 3 deg
+    deep, 1470 Nm) at 410 rpm, twist amplitude 24.7 deg at 724 rpm, 16.3 at 750, 2.9 deg at 966 rpm with 53 Nm
+    against crank 1's 287 Nm. In the resonance the vibration stores and gives back energy faster than the drive's
+    feed-forward of the dampers' moment follows: the cycle mean speeds leave the ramp by up to 2.3 % there (8 %
+    with the default drive damping), and the result warns."""
     spec = preset(DMF)
     options = RunupOptions(speed_from_rpm=300, speed_to_rpm=1000, rate_rpm_per_s=200, drive_damping_nms_per_rad=72.0)
     result = run_mbs_runup(spec, options)
