@@ -1,4 +1,10 @@
-"""The multibody run-up over speed (model ``mbs-runup``, thesis 5.4, 5.5): transient torsional response."""
+"""The multibody run-up over speed (model ``mbs-runup``, thesis 5.4, 5.5): transient torsional response.
+
+Mode ``drive``: a dynamometer (:class:`Drive`) holds the load body on a speed ramp; every working cycle of crank 1
+reports its mean speed and time, the ramp's speed, and each section's moment and twist amplitude (with a dual-mass
+flywheel its twist and moment range); a cycle off the ramp by more than ``RAMP_TOLERANCE`` warns. Mode
+``reduced_load``: the thesis' way, a constant load below the mean gas moment lets the engine accelerate by itself
+(the absolute dampers then act to the block). Shared crank pins run as in the steady model (:mod:`.layout`)."""
 
 import dataclasses
 import math
@@ -40,11 +46,15 @@ DUAL_MASS_EXTREMES = {  # Per cycle of a run-up: the dual-mass flywheel's twist 
 @dataclass(frozen=True)
 class Drive:
     """The dynamometer of the ``drive`` mode: it holds the load body on the ramp ``w_r(t) = w_from + slope
-    min(t, T)`` with the moment ``M = -G(w_r) + J slope + D (w_r - omega)``: the feed-forward of the mean gas
-    moment ``G`` at the ramp speed and of the moment that accelerates the rigid shaft (``J``: its constant
-    inertia plus the cycle mean of the oscillating masses' ``m u'^2``), and the damper ``D`` that takes up the
-    rest. The absolute dampers act about the ramp speed, ``-d (omega - w_r(t))`` (the vibration only, as in the
-    frequency model and the steady run), so the drive does not have to supply their drag ``d omega``."""
+    min(t, T)`` with the moment ``M = -G(w_r) + P + J slope + D (w_r - omega)``: the feed-forward of the mean
+    gas moment ``G`` at the ramp speed, of the moment ``P`` the chain's dampers took in the last revolution
+    (:func:`dissipated_moment_nm`, as the steady run's load correction) and of the moment that accelerates the
+    rigid shaft (``J``: its constant inertia plus the cycle mean of the oscillating masses' ``m u'^2``), and the
+    damper ``D`` that takes up the rest, so the speed error is what the feed-forward misses over ``D`` (the
+    vibration's stored energy changing, ``P`` changing between revolutions). The absolute dampers act about the
+    ramp speed, ``-d (omega - w_r(t))`` (the vibration only, as in the frequency model and the steady run), so the
+    drive does not have to supply their drag ``d omega``. The drive's damper acts on the load body: it also damps
+    the modes in which that body moves."""
 
     w_from: float  # [rad/s]
     slope: float  # [rad/s^2]

@@ -92,8 +92,8 @@ def test_shared_pins_run_up_through_the_model_table():
 @pytest.mark.slow  # 145 000 steps: 5 s compiled
 def test_dual_mass_flywheel_run_up_follows_its_ramp():
     """example-i4-dual-mass-flywheel 1000-2000 rpm at 1000 rpm/s: the load acts on the driveline behind the clutch
-    and the arc spring. Before issue 14's fix the drive ended 190 rpm below the ramp (1507 of 1700 rpm: the
-    absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 3.3 rpm (0.26 %,
+    and the arc spring. The drive before ended 1000-1700 rpm at 2000 rpm/s 190 rpm below the ramp (1507 of 1700
+    rpm: the absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 3.3 rpm (0.26 %,
     3.5 % of a cycle's sweep) in the second cycle, where the arc-spring mode still rings from the start; then
     below 0.7 rpm."""
     spec = preset(DMF)
