@@ -21,6 +21,8 @@ import scipy.linalg
 from engines.core import dual_mass
 from engines.cranktrain_mbs.options import RunupOptions
 from engines.cranktrain_mbs.runup import RAMP_TOLERANCE, drive_inertia_kgm2, run_mbs_runup
+from engines.description.cranktrain import Cylinder
+from engines.description.layout import Throw
 from engines.kinetostatic.kinematics import slider_crank
 from engines.models import run_model
 from engines.presets import preset
@@ -121,18 +123,34 @@ def test_mendes_run_up_follows_its_ramp():
     assert "flywheel-crank 1" in result.scalars["section_names"]
 
 
-@pytest.mark.slow  # 41 000 steps and 4 frequency solutions: 4-5 s compiled
-def test_v8_run_up_amplitudes_equal_the_frequency_model_at_the_cycles_speeds():
-    """example-v8-crossplane (two rods per pin) 1000-1500 rpm at 1000 rpm/s, below its resonances (the frequency
-    model's amplitudes change by less than 15 % over the range): each cycle's section moment amplitude (half
-    peak-to-peak) against the frequency model's at the cycle's mean speed, within 5 % (measured: 3.6 %; the
-    steady MBS and the frequency model of this engine differ by about 3 % in range,
+def w6():
+    """A W6 built for this test: two throws (0 and 180 deg) with three rods each (banks -60, 0, +60 deg), the V8
+    preset's geometry and masses, firing at 0, 120, 240, 420, 540, 660 deg."""
+    v8 = preset("example-v8-crossplane")
+    firing = {(0, -60.0): 660.0, (0, 0.0): 0.0, (0, 60.0): 420.0, (1, -60.0): 120.0, (1, 0.0): 540.0, (1, 60.0): 240.0}
+    cylinders = tuple(Cylinder(firing_deg=f, bank_deg=bank, throw=j, axial_position_m=0.112 * j + 0.012 * bank / 60.0)
+                      for (j, bank), f in firing.items())
+    shaft = replace(v8.crankshaft, stiffness_nm_per_rad=(600000.0,), relative_damping_nms_per_rad=(2.0,),
+                    absolute_damping_nms_per_rad=(0.0, 0.0), loss_factor=(0.0,))
+    throws = (Throw(angle_deg=0.0, axial_position_m=0.0), Throw(angle_deg=180.0, axial_position_m=0.112))
+    return v8.with_changes(name="W6 (test)", cylinders=cylinders, throws=throws, crankshaft=shaft,
+                           balancing=replace(v8.balancing, counterweights=()))
+
+
+@pytest.mark.slow  # 41 000 steps and 4 frequency solutions: 2-5 s compiled
+@pytest.mark.parametrize("name", ["example-v8-crossplane", "w6"])
+def test_shared_pin_run_up_amplitudes_equal_the_frequency_model_at_the_cycles_speeds(name):
+    """Two rods per pin (example-v8-crossplane) and three (a W6) 1000-1500 rpm at 1000 rpm/s, below their
+    resonances (the frequency model's amplitudes change by less than 15 % over the range): each cycle's section
+    moment amplitude (half peak-to-peak) against the frequency model's at the cycle's mean speed, within 5 %
+    (measured: V8 3.6 %, W6 0.7 %; the steady MBS and the frequency model of the V8 differ by about 3 % in range,
     tests/engines/torsion/test_shared_pins.py; the cycle's speed moves by 8 % within it)."""
-    spec = preset("example-v8-crossplane")
+    spec = w6() if name == "w6" else preset(name)
+    assert spec.shares_throws and max(len(c.cylinders) for c in spec.cranks) == (3 if name == "w6" else 2)
     options = {"speed_from_rpm": 1000, "speed_to_rpm": 1500, "rate_rpm_per_s": 1000}
     result = run_model("mbs-runup", spec, options)
     assert_follows_ramp(spec, result, RunupOptions(**options))
-    assert result.scalars["section_names"] == ["crank 1-crank 2", "crank 2-crank 3", "crank 3-crank 4"]
+    assert len(result.scalars["section_names"]) == spec.n_cranks - 1
     amplitudes = np.asarray(result.series["section_moment_amplitude_nm"])
     for w, speed in enumerate(result.series["speed_rpm"]):
         frequency = run_model("frequency", spec.with_changes(speed_rpm=float(speed)))
