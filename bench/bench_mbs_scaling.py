@@ -8,7 +8,8 @@ from the rigid-shaft start, compiled path, default Newton tolerance:
 - V8, V12 and V16 with shared pins (two rods side by side on each of n/2 throws, banks at +-360/n deg,
   even firing).
 
-Columns, all measured in the same run, interleaved per engine (old, dense, banded, old, ...), best of REPEATS:
+Columns, all measured in the same run, interleaved (each repeat runs every engine: old, dense, banded),
+best of REPEATS:
 
 - ``old``: the code when issue 19 was filed (``BASELINE_COMMIT``, the parent of its first commit: dense LU,
   every Newton iteration evaluating the derivative blocks), unpacked with ``git archive`` into a directory of
@@ -48,7 +49,7 @@ INLINE = (1, 2, 4, 6, 8, 12, 16)
 V_ENGINES = (8, 12, 16)
 STEPS_PER_REV = 400
 REVOLUTIONS = 2
-REPEATS = 5  # best of
+REPEATS = 9  # best of
 LAYOUTS = ("dense", "banded")
 BASELINE_COMMIT = "84c8de6^"  # issue 19's first commit is 84c8de6: its parent is the code the issue measured
 REPO = Path(__file__).resolve().parent.parent
@@ -328,44 +329,49 @@ def main(argv=()):
         except (OSError, RuntimeError, ValueError) as exc:
             message, baseline = f"the baseline worker failed: {exc}", None
     print(f"old code: {message if baseline else 'NOT MEASURED: ' + message}")
-    us = {}
-    print(f"{'engine':>6} {'N':>4} {'old':>7} {'dense':>7} {'banded':>7} {'auto':>7}  us/step; old / auto,"
-          f" auto layout, band, old vs today")
+    assemblies = [{name: system.assemble(structure=name) for name in LAYOUTS} for _, system, _, _ in runs]
+    for (_, _, step, _), layouts in zip(runs, assemblies, strict=True):
+        for asm in layouts.values():
+            timed(asm, 5 * step, step)  # compile / load
+    best = [dict.fromkeys((*LAYOUTS, "old"), math.inf) for _ in runs]
+    res = [{} for _ in runs]
+    old = [None for _ in runs]
+    loads = []
     try:
-        for k, (label, system, step, steps) in enumerate(runs):
-            assemblies = {name: system.assemble(structure=name) for name in LAYOUTS}
-            for asm in assemblies.values():
-                timed(asm, 5 * step, step)  # compile / load
-            best = dict.fromkeys((*LAYOUTS, "old"), math.inf)
-            res, old = {}, None
-            for _ in range(repeats):
+        for _ in range(repeats):  # every engine in each repeat: a burst of load spoils one repeat, not one engine
+            for k, (_, _, step, steps) in enumerate(runs):
                 if baseline is not None:
-                    old = baseline.time(k)
-                    assert old["status"] == "success", old
-                    best["old"] = min(best["old"], old["elapsed"])
-                for name, asm in assemblies.items():
-                    elapsed, res[name] = timed(asm, steps * step, step)
-                    best[name] = min(best[name], elapsed)
-            assert res["dense"].stats == res["banded"].stats
-            auto = system.assemble().layout.kind
-            cost = {name: best[name] / steps * 1e6 for name in best}
-            cost["auto"] = cost[auto]
-            us[label] = cost
-            band = assemblies["banded"].layout
-            same = ""
-            if old is not None:
-                s = res[auto].stats
-                q_new = res[auto].q[-1]
-                dq = np.abs(np.array(old["q"]) - q_new).max() / max(np.abs(q_new).max(), 1e-300)
-                equal = old["stats"] == [s.steps, s.newton_iterations, s.factorizations]
-                same = f"{'same' if equal else 'DIFFERENT'} iterations, final q to {dq:.1e}"
-            ratio = f"{cost['old'] / cost['auto']:5.2f}x" if old is not None else "    -"
-            print(f"{label:>6} {band.size:4d} {cost['old']:7.1f} {cost['dense']:7.1f} {cost['banded']:7.1f}"
-                  f" {cost['auto']:7.1f}  {ratio} {auto:6s} {band.nb} (kl {band.kl}, ku {band.ku}) + {band.k}; {same}",
-                  flush=True)
+                    old[k] = baseline.time(k)
+                    assert old[k]["status"] == "success", old[k]
+                    best[k]["old"] = min(best[k]["old"], old[k]["elapsed"])
+                for name, asm in assemblies[k].items():
+                    elapsed, res[k][name] = timed(asm, steps * step, step)
+                    best[k][name] = min(best[k][name], elapsed)
+            loads.append(os.getloadavg()[0])
     finally:
         if baseline is not None:
             baseline.close()
+    us = {}
+    print(f"{'engine':>6} {'N':>4} {'old':>7} {'dense':>7} {'banded':>7} {'auto':>7}  us/step; old / auto,"
+          f" auto layout, band, old vs today")
+    for k, (label, system, _, steps) in enumerate(runs):
+        assert res[k]["dense"].stats == res[k]["banded"].stats
+        auto = system.assemble().layout.kind
+        cost = {name: best[k][name] / steps * 1e6 for name in best[k]}
+        cost["auto"] = cost[auto]
+        us[label] = cost
+        band = assemblies[k]["banded"].layout
+        same = ""
+        if old[k] is not None:
+            s = res[k][auto].stats
+            q_new = res[k][auto].q[-1]
+            dq = np.abs(np.array(old[k]["q"]) - q_new).max() / max(np.abs(q_new).max(), 1e-300)
+            equal = old[k]["stats"] == [s.steps, s.newton_iterations, s.factorizations]
+            same = f"{'same' if equal else 'DIFFERENT'} iterations, final q to {dq:.1e}"
+        ratio = f"{cost['old'] / cost['auto']:5.2f}x" if old[k] is not None else "    -"
+        print(f"{label:>6} {band.size:4d} {cost['old']:7.1f} {cost['dense']:7.1f} {cost['banded']:7.1f}"
+              f" {cost['auto']:7.1f}  {ratio} {auto:6s} {band.nb} (kl {band.kl}, ku {band.ku}) + {band.k}; {same}")
+    print("1-minute load after each repeat: " + " ".join(f"{x:.2f}" for x in loads))
     print(f"load after: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f} (1, 5, 15 min)")
     large = [n for n in INLINE if n >= 4]
     for name in ("old", "auto"):
