@@ -34,6 +34,7 @@ from pathlib import Path
 
 import backend
 from backend.jobs import lifeline
+from backend.jobs.messages import SHARED, receive_shared
 from backend.jobs.store import WAL_CHECKPOINT_BYTES, JobRecord, JobStore
 
 log = logging.getLogger("cranksim.jobs")
@@ -45,6 +46,7 @@ PROGRESS_WRITE_S = 0.25  # Shortest time between two progress writes of one job.
 KILL_AFTER_S = 2.0  # Time after SIGTERM before SIGKILL.
 PRUNE_EVERY_S = 600.0  # Time between two prunings of old jobs.
 MAX_SPARES = 4  # Most worker processes kept ready for the next jobs (at most WORKERS).
+SHARED_WAIT_S = 5.0  # Longest wait for a result's memory file after its "done" message.
 CHECKPOINT_IDLE_S = 0.1  # Idle time after the last stored result before the store's log is checkpointed.
 REFILL_IDLE_S = 0.05  # Idle time after the last job before more spares are forked while one is still ready.
 
@@ -294,6 +296,11 @@ class JobRunner:
                 run.pending_progress = (message[1], message[2])
             elif kind == "done":
                 _, status, text, blob, timings = message
+                if isinstance(blob, tuple) and blob[0] == SHARED:
+                    try:
+                        blob = receive_shared(run.conn, blob[1], SHARED_WAIT_S)
+                    except (OSError, EOFError) as err:
+                        blob, status, text = None, "failed", f"the worker's result did not arrive: {err}"
                 self._complete(job_id, run, status, text, blob, timings)
                 return
 

@@ -8,7 +8,8 @@ empty when the server started) waits for their compilation and says so in its pr
 (:mod:`backend.jobs.kernels`). A sweep fans its points out over a pool of processes
 forked from the worker (:func:`allow_children`); they die with it. Messages to the dispatcher over a pipe:
 ``("started", pid)``, ``("progress", fraction, message)`` (throttled), ``("done", status, message,
-stored_result_or_None, timings)`` (:func:`encode_result`). The progress callback returns False (cooperative
+stored_result_or_None, timings)`` (:func:`encode_result`; a large one travels in a memory file,
+:func:`backend.jobs.messages.send_done`). The progress callback returns False (cooperative
 cancellation) once the dispatcher raises the shared cancel flag. A worker ends with the server however
 it ends (:mod:`backend.jobs.lifeline`), and runs its job under an OS memory limit (``max_memory_mb``):
 an allocation past it fails the job with a message, not the host.
@@ -26,6 +27,7 @@ import zlib
 
 from backend.jobs.kernels import load_while_waiting, needs_kernels, prepare_kernels
 from backend.jobs.lifeline import die_with_parent, guard_worker
+from backend.jobs.messages import send_done
 from engines.description.cranktrain import from_dict
 from engines.description.errors import SpecError
 from engines.models import available_models, run_model
@@ -196,6 +198,6 @@ def run_job(conn, cancel_flag, warm: bool = False) -> None:
     t2 = time.perf_counter()
     if cancel_flag.value and status == "cancelled":
         message = message or "cancelled by request"
-    conn.send(("done", status, str(message)[:MESSAGE_CHARS], blob, {**timings, "run_s": t1 - t0, "encode_s": t2 - t1}))
+    send_done(conn, status, str(message)[:MESSAGE_CHARS], blob, {**timings, "run_s": t1 - t0, "encode_s": t2 - t1})
     watchdog.set()
     conn.close()
