@@ -10,7 +10,8 @@ interpreter: safe anywhere); a job server's worker, a fork of a process that hol
 kernels, asks for ``fork`` instead (:func:`configure_pool`), so its pool starts in milliseconds.
 
 A Dask worker started with ``--preload engines.studies.executors`` (or ``preload=[...]`` of a ``LocalCluster``)
-imports the engines and loads the compiled kernels when it starts (:func:`dask_setup`), not in its first point.
+imports the engines and loads the compiled kernels when it starts (:func:`dask_setup`), not in its first point,
+and allocates memory as a plain process does.
 """
 
 from __future__ import annotations
@@ -47,12 +48,33 @@ def die_with_parent(parent_pid: int) -> None:
         os._exit(ORPHAN_EXIT)
 
 
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc mallopt parameters.
+HEAP_MMAP_BYTES = 32 * 2**20  # Allocations below this come from the heap (glibc's dynamic threshold at its most).
+HEAP_TRIM_BYTES = 64 * 2**20  # Free memory at the top of the heap kept for reuse, not returned to the system.
+
+
+def heap_as_glibc_grows_it() -> bool:
+    """Set glibc's allocator as its dynamic thresholds end up in a long-running process: arrays up to 32 MB from
+    the heap, 64 MB of free heap kept. A Dask nanny starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``,
+    which also fixes the mmap threshold at 128 KiB: every MB-sized array of an MBS point is then a fresh mapping
+    whose pages fault in again (measured: 23 000 page faults and ~32 ms of system time per thesis-2cyl-gas point,
+    against 5 000 and ~7 ms in a plain process). False where there is no glibc ``mallopt``."""
+    try:
+        libc = ctypes.CDLL(None)
+        return bool(libc.mallopt(M_MMAP_THRESHOLD, HEAP_MMAP_BYTES)) and bool(libc.mallopt(M_TRIM_THRESHOLD,
+                                                                                          HEAP_TRIM_BYTES))
+    except (OSError, AttributeError):
+        return False
+
+
 def dask_setup(worker=None) -> None:
-    """Dask's preload hook: import every model and load the MBS kernels from numba's cache if it holds them
-    (never compile here: that would hold the worker's start for 20-30 s; its first MBS point compiles then)."""
+    """Dask's preload hook: the allocator as in a plain process (:func:`heap_as_glibc_grows_it`), every model
+    imported and the MBS kernels loaded from numba's cache if it holds them (never compiled here: that would hold
+    the worker's start for 20-30 s; its first MBS point compiles them then)."""
     from engines.cranktrain_mbs.warmup import kernels_cached, warm
     from engines.models import available_models
 
+    heap_as_glibc_grows_it()
     available_models()
     if kernels_cached():
         warm()

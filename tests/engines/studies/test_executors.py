@@ -96,3 +96,29 @@ def test_sweep_on_a_dask_cluster_of_processes(serial, monkeypatch):
     assert all(imported and warm == cached for _, imported, warm, cached in states), states
     assert result.ok and result.scalars["executor"] == "dask" and result.scalars["workers"] == 2
     assert irregularity(result) == serial
+
+
+HEAP_SCRIPT = """
+import resource, numpy as np
+from engines.studies.executors import heap_as_glibc_grows_it
+
+def faults():
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(50):
+        np.ones(2**17)  # 1 MiB, allocated, touched and freed
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+
+faults()
+print(faults(), heap_as_glibc_grows_it(), faults())
+"""
+
+
+def test_the_dask_workers_allocator_reuses_the_heap():
+    """Under a Dask nanny's MALLOC_TRIM_THRESHOLD_=65536 every 1 MiB array is a fresh mapping (256 page faults
+    each); after heap_as_glibc_grows_it() (the workers' preload) it comes from the heap again."""
+    env = {**__import__("os").environ, "MALLOC_TRIM_THRESHOLD_": "65536"}
+    out = subprocess.run([sys.executable, "-c", HEAP_SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
+                         timeout=60)
+    before, applied, after = out.stdout.split()
+    assert applied == "True", out.stderr
+    assert int(before) > 50 * 200 and int(after) < 50 * 10, out.stdout
