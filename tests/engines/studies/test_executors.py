@@ -91,6 +91,19 @@ def test_sweep_on_a_dask_cluster_of_processes(serial, monkeypatch):
         with distributed.Client(cluster) as client:
             states = list(client.run(worker_state).values())
         result = run_sweep(preset("thesis-2cyl-gas"), analytic_options())
+        reports = []
+
+        def progress(fraction, message):  # one report per finished point; stop after the first point
+            reports.append(fraction)
+            return len(reports) < 2
+
+        many = SweepOptions(model="analytic", metrics=["cyclic_irregularity"],
+                            parameters={"speed_rpm": [1000.0 + 100 * k for k in range(40)]})
+        stopped = run_sweep(preset("thesis-2cyl-gas"), many, progress)
+    statuses = [row["status"] for row in stopped.scalars["rows"]]
+    assert stopped.status == "cancelled" and stopped.scalars["executor"] == "dask"
+    assert reports[0] == 0.0 and 0 < reports[1] < 1 and statuses.count("cancelled") >= 30  # at most 2 x 2 in flight
+    assert statuses.count("succeeded") >= 1 and set(statuses) == {"succeeded", "cancelled"}
     pids = {state[0] for state in states}
     assert len(pids) == 2 and not pids & {__import__("os").getpid()}
     assert all(imported and warm == cached for _, imported, warm, cached in states), states
