@@ -120,7 +120,8 @@ def gas_force_law(spec: Cranktrain, k: int, offset_rad: float, body: str | None 
 def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = None,
                 load: Moment | None = None, absolute_reference_rad_s: float | None = None) -> CranktrainModel:
     """The multibody system at shaft angle 0, every body moving as a rigid shaft at ``omega0``, the chain
-    twisted by its static deflection (:mod:`.drivetrain`).
+    twisted by its static deflection and, but for the thesis' chain, on its periodic vibration (each body's
+    angle and speed from the frequency model, :func:`.drivetrain.vibration_at_start`).
 
     ``options`` supplies ``stiffness_factor`` and ``constant_speed``; ``load`` replaces the description's load
     on the load body when given (the run-up's drive); ``absolute_reference_rad_s``: the speed the absolute
@@ -142,9 +143,10 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
     lumped_flywheel = spec.flywheel.stiffness_nm_per_rad is None
     own = crank_inertias_kgm2(spec)
     pin_points = []
+    speeds = [omega0 + chain.rate.get(f"crank{j}", 0.0) for j in range(1, n + 1)]  # on the chain's vibration
     for j in range(1, n + 1):
         inertia = own[j - 1] + (spec.flywheel.inertia_kgm2 if j == 1 and lumped_flywheel else 0.0)
-        pin_points.append(add_crank(s, spec, j, float(built[j - 1]), inertia, omega0))
+        pin_points.append(add_crank(s, spec, j, float(built[j - 1]), inertia, speeds[j - 1]))
     add_balance_shafts(s, spec, omega0, options.constant_speed)
     cranks_of = crank_number(spec)
     for k, cyl in enumerate(spec.cylinders, start=1):
@@ -154,14 +156,15 @@ def build_model(spec: Cranktrain, omega0: float, options: MbsOptions | None = No
         bank = math.radians(cyl.bank_deg)
         theta = psi - bank  # crank angle from the cylinder axis
         pin = _rot(psi, 0.0, r)
-        pin_velocity = (-omega0 * pin[1], omega0 * pin[0])
+        speed = speeds[j - 1]
+        pin_velocity = (-speed * pin[1], speed * pin[0])
 
         axis = (-math.sin(bank), math.cos(bank))  # cylinder axis, away from the crank (mirrored frame)
         lateral = (-math.cos(bank), -math.sin(bank))  # direction the pin moves just after TDC
         kin = slider_crank(np.array([theta]), r, l, e)
         height = float(math.sqrt((l + r) ** 2 - e * e) - kin.u[0])  # pin position along the axis
         piston = (e * lateral[0] + height * axis[0], e * lateral[1] + height * axis[1])
-        speed_along = -float(kin.du[0]) * omega0
+        speed_along = -float(kin.du[0]) * speed
         piston_velocity = (speed_along * axis[0], speed_along * axis[1])
         s.add_body(RigidBody(f"piston{k}", mass=m.piston_kg, inertia=TINY_INERTIA_KGM2, x=piston[0], y=piston[1],
                              theta=bank, vx=piston_velocity[0], vy=piston_velocity[1]))

@@ -29,7 +29,7 @@ the gas curve's harmonics at the nominal speed) keep the damping ratios the loss
 (:func:`engines.torsion.loss_factor.equivalent_dampers`; ``LOSS_FACTOR_RULE``, the result says so and gives
 the fitted modes). One viscous damper per section at the first natural frequency (``c = eta k / omega_1``)
 damps the second mode of the Mendes engine 2.7 times too much (its free-end section moments 7 % low at
-1800 rpm); the fit holds modes 1 and 2 within 2.5 %.
+1800 rpm); the fit holds modes 1 and 2 within 0.03 %.
 
 Absolute dampers act on the vibration only, as in the frequency model: with a reference speed (the steady
 run: the nominal speed) a moment ``-d (w - w_ref)``, so a steady state has no drag ``d w``; without one (the
@@ -44,7 +44,7 @@ as they were.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -57,6 +57,7 @@ if TYPE_CHECKING:
     from engines.torsion.loss_factor import EquivalentDampers
 
 SLIP_SPEED_RAD_S = 0.05  # Relative speed over which the DMF's Coulomb friction is smoothed (tanh).
+START_STEP_DEG = 1.0  # Angle grid of the excitation the start's vibration is computed from.
 TINY_INERTIA_KGM2 = 1e-9  # Smallest inertia a body gets (its angle equation stays regular).
 SECONDARY, DRIVELINE, FLYWHEEL = "flywheel_secondary", "driveline", "flywheel"  # Body names of the chain.
 LOSS_FACTOR_RULE = ("viscous section dampers fitted to the modal damping ratios the loss factors give the modes up to"
@@ -88,6 +89,7 @@ class Chain:
     loss_reference_hz: float  # the chain's first natural frequency when it has loss factors (else 0)
     inertia: dict  # body -> inertia [kg m^2] of the bodies the chain adds (not the cranks)
     loss_fit: EquivalentDampers | None = None  # the viscous dampers of the loss factors (None without)
+    rate: dict = field(default_factory=dict)  # body -> its speed at the start relative to the rigid shaft's [rad/s]
 
     @property
     def section_names(self) -> list[str]:
@@ -169,6 +171,11 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
             x[b] = x[a] + dmf_curve.twist_at_moment_rad(section.dual_mass, float(static[s]))
         else:
             x[b] = x[a] + (static[s] / section.stiffness if section.stiffness > 0.0 else 0.0)
+    rates = np.zeros(model.n_dof)
+    if twisted and stiffness_factor == 1.0:  # on the periodic vibration, about the rigid shaft's motion
+        swing, rates = vibration_at_start(spec)
+        x = x + swing
+        rates = rates - np.average(rates, weights=equivalent_model(spec, "exact_mean").inertia_kgm2)
     x = x - x[model.crank_dof[0]] if twisted else np.zeros(model.n_dof)
     load_damping = spec.load.coefficient_nms_per_rad if spec.load.kind == "damping" else 0.0
     absolute = []
@@ -179,7 +186,22 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
     order = [int(s) for s in model.output_sections]
     deflection = dict(zip(bodies, x.tolist(), strict=True))
     return Chain(tuple(model.names), bodies, tuple(sections[s] for s in order), deflection, tuple(absolute),
-                 load_body(spec), reference_hz, _inertias(spec), fit)
+                 load_body(spec), reference_hz, _inertias(spec), fit, dict(zip(bodies, rates.tolist(), strict=True)))
+
+
+def vibration_at_start(spec: Cranktrain) -> tuple[np.ndarray, np.ndarray]:
+    """The periodic vibration of the chain at shaft angle 0 by the classic frequency model (orders above 0, the
+    exact mean inertia, the dual-mass flywheel linearised): deflection [rad] and its rate [rad/s] of every
+    inertia, (n,) each. The start of a run on it leaves only the nonlinear part of the vibration to settle."""
+    from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg  # noqa: PLC0415
+    from engines.torsion.assembly import equivalent_model, throw_moments  # noqa: PLC0415
+    from engines.torsion.chain import cycle_spectrum, forced_response  # noqa: PLC0415
+
+    shaft_deg = shaft_grid_deg(spec, START_STEP_DEG)
+    eps = cycle_spectrum(throw_moments(spec, crank_moments_nm(spec, shaft_deg)), spec.gas.harmonics)
+    resp = forced_response(equivalent_model(spec, "exact_mean"), spec.omega_rad_s * 360.0 / spec.cycle_deg, eps,
+                           0.0, static_moments=False)
+    return resp.deflection[:, 0].sum(axis=-1).real, resp.velocity[:, 0].sum(axis=-1).real
 
 
 def excited_hz(spec: Cranktrain) -> float:
@@ -199,7 +221,7 @@ def add_chain(s, chain: Chain, offsets: dict, omega0: float, absolute_reference_
     system ``s`` (whose crank bodies exist); ``offsets``: body -> its angle at shaft angle 0 without deflection."""
     for body, inertia in chain.inertia.items():
         s.add_body(RigidBody(body, mass=0.0, inertia=max(inertia, TINY_INERTIA_KGM2),
-                             theta=offsets[body] + chain.deflection[body], omega=omega0))
+                             theta=offsets[body] + chain.deflection[body], omega=omega0 + chain.rate.get(body, 0.0)))
         s.add_joint(RevoluteJoint(f"{body}_bearing", body_i="block", body_j=body))
     for section in chain.sections:
         a, b = section.body_a, section.body_b

@@ -9,7 +9,11 @@ One run is one or more integrations on the same step grid:
    speeds drift by more than the tolerance (near a resonance the dampers take a few Nm), ``E`` is measured
    over its last cycle and the run is repeated with the corrected load (an iteration on the load moment,
    at most ``LOAD_ITERATIONS`` repetitions; a governor would add a damper to ground that changes the speed
-   fluctuation the thesis compares). ``load_iterations`` reports the repetitions;
+   fluctuation the thesis compares). ``load_iterations`` reports the repetitions. A chain with absolute
+   dampers (about the nominal speed) has such a governor already: its mean speed relaxes with the time
+   constant ``J / D`` (about 3 cycles for the Mendes engine) towards the speed its load error sets, and the
+   energy balance would feed its own error back. There the repetition takes the load error and the start's
+   speed offset from how the cycle means relax (:func:`relaxation`), so one repetition is steady;
 2. with ``error_estimate`` the same run at half the step. Generalized-alpha converges with order 2 (the
    issue's study: order 2.0-2.2), so the error of a reported value ``y_h`` is ``(y_h - y_{h/2}) 4 / 3``
    (Richardson), reported as ``<quantity>_error_estimate``. Cost: twice the steps of the run (three times
@@ -31,7 +35,7 @@ from scipy.interpolate import CubicSpline
 from engines.core import loads
 from engines.core.results import ModelResult, failed
 from engines.core.signals import free_force_scalars, torque_scalars
-from engines.core.units import rad_s_to_rpm, revolution_s
+from engines.core.units import rad_s_to_rpm, revolution_s, rpm_to_rad_s
 from engines.cranktrain_mbs.accuracy import choose_steps
 from engines.cranktrain_mbs.assembly import (
     SPLINE_MARGIN_ROWS,
@@ -110,6 +114,30 @@ def dissipated_moment_nm(model, sim, cycle_rad: float) -> float:
     energy = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(sim.t))])
     at = CubicSpline(shaft, sim.t)([(last - 1) * cycle_rad, last * cycle_rad])
     return float(np.diff(np.interp(at, sim.t, energy))[0] / cycle_rad)
+
+
+def governor_nms_per_rad(chain) -> float:
+    """The absolute dampers' sum: with the reference speed they hold the mean speed like a governor."""
+    return float(sum(d for _, d in chain.absolute))
+
+
+def relaxation(spec: Cranktrain, cycle_speeds_rad_s: np.ndarray, governor: float) -> tuple[float, float]:
+    """How a run's mean speed relaxes (module docstring): the speed it tends to [rad/s] and how far its start lay
+    off that [rad/s]. With the absolute dampers ``D`` about the nominal speed the mean speed obeys
+    ``J w' = M - D (w - w_ref)`` (J: every inertia of the rigid shaft): ``w = w_inf + a exp(-t / tau)``,
+    ``tau = J / D``, so the cycle means are ``w_inf + A r^k`` with ``r = exp(-T / tau)`` and
+    ``a = A T / (tau (1 - r))``; least squares over the cycles after the first (which carries the start's
+    vibration), over both when there are only two."""
+    from engines.rigid_shaft.energy import shaft_inertia_kgm2  # noqa: PLC0415 (the rigid-shaft model's totals)
+
+    period = revolution_s(spec.speed_rpm) * spec.cycle_deg / 360.0
+    tau = shaft_inertia_kgm2(spec) / governor
+    ratio = math.exp(-period / tau)
+    speeds = cycle_speeds_rad_s[1:] if cycle_speeds_rad_s.size >= 3 else cycle_speeds_rad_s
+    k = np.arange(cycle_speeds_rad_s.size - speeds.size, cycle_speeds_rad_s.size)
+    basis = np.column_stack([np.ones(k.size), ratio ** k.astype(float)])
+    settled, amplitude = np.linalg.lstsq(basis, speeds, rcond=None)[0]
+    return float(settled), float(amplitude * period / (tau * (1.0 - ratio)))
 
 
 @dataclass
@@ -307,11 +335,11 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
     total = options.total_cycles
     work = [total, 2 * total if options.error_estimate else 0]
     stats = {"initial_speed_rad_s": omega0, "steps_per_rev": steps}
-    dissipated, load, iterations = 0.0, None, 0
+    dissipated, correction, load, iterations = 0.0, 0.0, None, 0
     while True:
         if hold:
             load = Moment("load", body=load_body(spec),
-                          value=-float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)))
+                          value=-float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)) - correction)
         fraction = sum(work[:1]) * (iterations + 1) + work[1]
         run = _integrate(spec, omega0, options, steps, total, load, progress, "mbs",
                          (iterations * total / fraction, total / fraction))
@@ -324,15 +352,22 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
             break
         if not speed_warnings(spec, scalars, options.speed_tolerance):
             break
-        dissipated = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
+        governor = governor_nms_per_rad(run.model.chain)
+        speeds = rpm_to_rad_s(np.asarray(scalars["cycle_mean_speeds_rpm"]))
+        if governor > 0.0 and speeds.size >= 2:
+            settled, start_offset = relaxation(spec, speeds, governor)
+            correction += governor * (settled - spec.omega_rad_s)
+            omega0 -= settled - spec.omega_rad_s + start_offset
+        else:
+            dissipated = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
         iterations += 1
     share_done = (work[0] * (iterations + 1)) / (work[0] * (iterations + 1) + work[1])
     if choice is not None and choice.mode:
         stats.update({"highest_mode_hz": choice.frequency_hz, "highest_mode_steps_per_period": choice.steps_per_period,
                       "highest_mode_period_error": choice.period_error if math.isfinite(choice.period_error) else None})
     if not options.constant_speed:
-        stats["load_moment_nm"] = (float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)) if hold
-                                   else load_moment_nm(spec))
+        stats["load_moment_nm"] = (float(loads.holding_moment_nm(spec.load, mean_gas, dissipated)) + correction
+                                   if hold else load_moment_nm(spec))
         stats["dissipated_moment_nm"] = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
         stats["load_iterations"] = iterations
     scalars = {**stats, **scalars}

@@ -7,7 +7,9 @@ The time-domain models get section dampers ``c_s`` chosen so that the modes they
 with mass-normalised modes ``zeta_i = sum_s c_s d_si^2 / (2 w_i)`` (``d_si`` the mode's twist of section s),
 a linear least-squares fit over the modes up to ``max_hz``, regularised towards the one-frequency rule
 ``c_s = eta_s k_s / w_1`` (exact at the first mode only) so that sections the fitted modes hardly twist keep
-that value, and no damper negative (bounded least squares). The fit's largest error in the modal damping
+that value, and no damper negative (bounded least squares). The dampers need not follow the loss factors
+section by section (the fit may leave a section the fitted modes hardly tell apart undamped): the modes, not
+the sections, are what it holds. The fit's largest error in the modal damping
 ratios is part of the result (``loss_factor_fit``).
 """
 
@@ -19,7 +21,8 @@ from scipy.optimize import lsq_linear
 
 from engines.torsion.chain import TorsionModel, _tree_matrix
 
-REGULARISATION = 1e-2  # Weight of the pull towards the one-frequency rule, relative to a fitted mode's equation.
+REGULARISATION = 1e-4  # Weight of the pull towards the one-frequency rule, relative to a fitted mode's equation
+# (1e-2 left the Mendes engine's first mode 2.5 % underdamped, its resonance 1 % high; 1e-4: 0.03 %).
 RIGID_TOL = 1e-9  # Eigenvalues below this fraction of the largest are the rigid-body mode(s).
 
 

@@ -11,9 +11,9 @@
   per harmonic there, fitted viscous section dampers in the MBS (``drivetrain.LOSS_FACTOR_RULE``), compared
   up to order 60: the MBS's crank moments (gas force times the lever) carry orders above the gas curve's 25,
   which the free end feels (at order 25 the free-end sections differ by 2.3 %, pointwise 3.2 %). Measured
-  (ranges, peak-to-peak): crankshaft and flywheel sections within 0.57 %, the free-end sections within 1.74 %
-  (their ranges are a fifteenth of the crank sections'); pointwise on a common time base within 0.76 % and
-  1.85 % of the range.
+  (ranges, peak-to-peak): crankshaft and flywheel sections within 0.27 %, the free-end sections within 1.41 %
+  (their ranges are a fifteenth of the crank sections'); pointwise on a common time base within 0.82 % and
+  1.86 % of the range. Each run is steady: one load iteration, mean speed within 0.0003 %.
 - Dual-mass flywheel: the twist-vs-moment loop of the arc spring lies on the one spring curve
   (:func:`engines.core.dual_mass.spring_moment_nm`) within the friction band, with both stages and the stop
   visited when the operating point sits near the breaks; and the arc spring's moment read off the
@@ -37,8 +37,8 @@ from tests.engines.mendes_cases import light_scaled, viscous_mendes
 
 MENDES_SPEEDS = (1200.0, 1800.0, 2160.0)  # 2160 rpm: the frequency sweep's peak (order 6 on mode 1)
 COMPARED_HARMONICS = 120  # the MBS's crank moments (gas force x lever) carry orders above the gas curve's 25
-CRANK_RANGE, FREE_END_RANGE = 0.01, 0.02  # tolerances on the ranges (measured 0.57 %, 1.74 %)
-CRANK_POINTWISE, FREE_END_POINTWISE = 0.012, 0.025  # pointwise, of the range (measured 0.76 %, 1.85 %)
+CRANK_RANGE, FREE_END_RANGE = 0.006, 0.02  # tolerances on the ranges (measured 0.27 %, 1.41 %)
+CRANK_POINTWISE, FREE_END_POINTWISE = 0.012, 0.025  # pointwise, of the range (measured 0.82 %, 1.86 %)
 SETTLE_LINEAR = 6  # the flywheel shaft undamped: the first mode decays slower than with the loss factors
 LINEAR_LIMIT = 0.005  # light pistons, gas at 5 %: MBS against the classic model, of a crank section's range
 
@@ -88,12 +88,16 @@ def test_in_the_linear_limit_the_mbs_equals_the_classic_frequency_model(speed):
         assert abs(np.ptp(ours) / np.ptp(theirs) - 1.0) < LINEAR_LIMIT, name
 
 
+BREAK_DEG, STOP_DEG = 28.1, 28.7  # the steady swing of the preset's DMF is 27.8-29.0 deg (measured): a third
+# of the cycle below the break, between, above the stop
+
+
 def _dmf_near_the_breaks():
     """The DMF preset with the first break and the stop placed where the operating point swings across them."""
     spec = preset("example-i4-dual-mass-flywheel")
-    dmf = dataclasses.replace(spec.flywheel.dual_mass, stop_deg=28.8,
-                              spring_stages=(SpringStage(until_deg=27.9, stiffness_nm_per_rad=300.0),
-                                             SpringStage(until_deg=28.8, stiffness_nm_per_rad=1500.0)))
+    dmf = dataclasses.replace(spec.flywheel.dual_mass, stop_deg=STOP_DEG,
+                              spring_stages=(SpringStage(until_deg=BREAK_DEG, stiffness_nm_per_rad=300.0),
+                                             SpringStage(until_deg=STOP_DEG, stiffness_nm_per_rad=1500.0)))
     return spec.with_changes(flywheel=dataclasses.replace(spec.flywheel, dual_mass=dmf))
 
 
@@ -109,7 +113,7 @@ def test_dual_mass_loop_lies_on_the_spring_curve_and_visits_stages_and_stop():
     off = moment - curve.spring_moment_nm(dmf, twist) - dmf.damping_nms_per_rad * rate
     assert np.abs(off).max() <= dmf.friction_nm * 1.02  # the friction band (the rate by differences)
     assert np.abs(off).max() >= 0.9 * dmf.friction_nm  # the friction does act: a hysteresis loop
-    first, stop = math.radians(27.9), math.radians(28.8)
+    first, stop = math.radians(BREAK_DEG), math.radians(STOP_DEG)
     assert np.mean(twist < first) > 0.1 and np.mean((twist > first) & (twist < stop)) > 0.1
     assert np.mean(twist > stop) > 0.05  # the end stop engages
     assert result.scalars["section_names"][4] == "flywheel secondary-flywheel primary"

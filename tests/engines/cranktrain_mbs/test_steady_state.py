@@ -118,3 +118,35 @@ def test_error_estimate_tolerance_warns():
     assert result.ok, result.message
     assert any("estimated discretization error" in w for w in result.warnings)
     assert result.scalars["section_moment_max_abs_nm_error_estimate"][0] > 0.0
+
+
+def test_the_relaxation_of_the_mean_speed_is_read_off_the_cycle_means():
+    """Cycle means of ``w(t) = w_inf + a exp(-t / tau)`` (integrated in closed form) give back w_inf and a."""
+    from engines.cranktrain_mbs.steady import relaxation
+    from engines.rigid_shaft.energy import shaft_inertia_kgm2
+
+    spec = preset("mendes-2008-i6-diesel")
+    governor = 12.0
+    tau = shaft_inertia_kgm2(spec) / governor
+    period = 120.0 / spec.speed_rpm
+    w_inf, a = spec.omega_rad_s - 0.1, 0.37
+    edges = np.arange(4) * period
+    means = w_inf + a * tau * (np.exp(-edges[:-1] / tau) - np.exp(-edges[1:] / tau)) / period
+    settled, start = relaxation(spec, means, governor)
+    assert settled == pytest.approx(w_inf, abs=1e-9) and start == pytest.approx(a, rel=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["mendes-2008-i6-diesel", "example-i6-viscous-damper",
+                                  "example-i4-dual-mass-flywheel"])
+def test_the_drivetrain_presets_run_steady_with_the_default_settling(name):
+    """Started on the frequency model's vibration, with the load and start speed from how the first run relaxed:
+    one iteration, the mean speed within 0.005 % and no drift warning (measured 0.0003 %, 0.0012 %, 0.0001 %;
+    before: drifts of -0.064, -0.154 and +4.5 rpm per cycle)."""
+    spec = preset(name)
+    result = run_model("mbs", spec, {"error_estimate": False})
+    assert result.ok, result.message
+    s = result.scalars
+    assert s["load_iterations"] == 1
+    assert abs(s["mean_speed_rpm"] / spec.speed_rpm - 1.0) < 5e-5
+    assert not any("speed" in w for w in result.warnings), result.warnings
