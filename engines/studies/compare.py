@@ -7,8 +7,11 @@ Result 1: 16.08 / 183.84 = 8.75 %; Numerical Result 4's amplitude 6522.44 N is m
 the appendix: the MBS and the reference value at the angle of the largest difference, the difference, the
 MBS amplitude and the relative difference; plus the angle. References: the kinetostatic model for the angular velocity,
 the free forces and the torque; the equivalent torsional model in the frequency domain for the
-section moments (the kinetostatic model has no shaft torsion). Per crankshaft order 0.5 ... 12, the MBS and
-kinetostatic free-force and free-moment amplitudes (``order_comparison``, :mod:`engines.studies.orders`).
+section moments (the kinetostatic model has no shaft torsion), classic or with ``parametric`` (the varying
+inertia and the gas moment at the vibrating angle, :mod:`engines.torsion.periodic`: then what is left between
+it and the MBS is the nonlinearity beyond first order and the time discretisation). Per crankshaft order
+0.5 ... 12, the MBS and kinetostatic free-force and free-moment amplitudes (``order_comparison``,
+:mod:`engines.studies.orders`).
 """
 
 from dataclasses import dataclass, replace
@@ -53,6 +56,7 @@ class CompareOptions:
     harmonics: int = opt.harmonics()
     frahme: bool = opt.frahme()
     static_moments: str = opt.static_moments()
+    parametric: bool = opt.parametric()
 
     def __post_init__(self):
         fd.validate(self)
@@ -91,7 +95,7 @@ def run_compare(spec: Cranktrain, options: CompareOptions | None = None, progres
     if spec.n_cranks > 1:
         results["frequency"] = run_frequency(spec, FrequencyOptions(
             harmonics=options.harmonics, frahme=options.frahme, static_moments=options.static_moments,
-            step_deg=step_deg))
+            step_deg=step_deg, parametric=options.parametric))
 
     def mbs_progress(fraction, message):
         return report(0.05 + 0.95 * fraction, "mbs")
@@ -147,6 +151,7 @@ def estimate_cost(spec: Cranktrain, options: CompareOptions) -> Cost:
     step_deg = 360.0 / choose_steps(spec, options.steps_per_rev, spec.speed_rpm, options.rho_inf).steps_per_rev
     parts = [mbs, kinetostatic_cost(spec, KinetostaticOptions(step_deg=step_deg)),
              analytic_cost(spec, AnalyticOptions(step_deg=step_deg)),
-             estimate_frequency_cost(spec, FrequencyOptions(harmonics=options.harmonics, step_deg=step_deg))]
+             estimate_frequency_cost(spec, FrequencyOptions(harmonics=options.harmonics, step_deg=step_deg,
+                                                            parametric=options.parametric))]
     whole = total(parts, note=f"mbs: {mbs.note}")
     return replace(whole, bytes=whole.bytes + FLOAT_BYTES * whole.values)  # the largest run, and every result kept

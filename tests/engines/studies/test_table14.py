@@ -68,3 +68,20 @@ def test_the_thesis_printed_free_force_rows(printed):
     assert round(cell["difference"], 2) == printed["difference"]
     assert round(cell["mbs_amplitude"], 2) == printed["amplitude"]
     assert round(cell["relative_difference"], 4) == printed["rel"]
+
+
+def test_the_parametric_frequency_model_takes_most_of_the_section_moment_difference():
+    """thesis-4cyl-gas at 4000 rpm: the Table-14 section-moment metric against the classic frequency model is
+    8-13 %; with ``parametric`` (the varying inertia and the gas moment at the vibrating angle) 2.6-4.5 %
+    (measured): the larger part of the difference the thesis reports is that physics, not the MBS."""
+    spec = preset("thesis-4cyl-gas")
+    metric = {}
+    for parametric in (False, True):
+        result = run_model("compare", spec, {"parametric": parametric, "error_estimate": False})
+        assert result.ok, result.message
+        assert result.series["models"]["frequency"] and result.scalars["frequency"]["parametric"] is parametric
+        metric[parametric] = [c["relative_difference"] for c in result.scalars["differences"]
+                              if c["quantity"].startswith("section_moment_nm[")]
+    assert len(metric[True]) == 3
+    for classic, parametric in zip(metric[False], metric[True], strict=True):
+        assert classic > 0.06 and parametric < 0.45 * classic
