@@ -111,10 +111,48 @@ function markCustom() {
   select.title = `edited from ${state.preset.name}`;
 }
 
-/** Load a preset into the form and remember it, so that an edit can be told apart. */
+let presetSeq = 0; // The latest preset asked for: an earlier answer that comes later is dropped.
+
+/** While a preset is on its way the form is disabled (an edit would be overwritten) and the badge says so. */
+function presetLoading(name) {
+  const select = $("#preset");
+  if (name) {
+    select.setAttribute("aria-busy", "true");
+    delete select.dataset.loaded;
+    clearTimeout(validateTimer);
+    validateSeq++; // a check of the set-up being replaced must not mark the new one valid
+    setStatus("checking", `loading ${name}…`);
+  } else {
+    select.removeAttribute("aria-busy");
+  }
+  for (const group of document.querySelectorAll("#setup-form > fieldset")) group.disabled = Boolean(name);
+}
+
+/**
+ * Load a preset into the form and remember it, so that an edit can be told apart. `#preset[data-loaded]`
+ * names it once its set-up is in the form (what a test or a script waits on).
+ */
 async function loadPreset(name) {
-  setSpec(await api.getPreset(name));
+  const seq = ++presetSeq;
+  presetLoading(name);
+  let spec;
+  try {
+    spec = await api.getPreset(name);
+  } catch (err) {
+    if (seq !== presetSeq) return;
+    presetLoading(null);
+    $("#server-status").textContent = `preset ${name}: ${err.message}`;
+    scheduleValidate(0);
+    return;
+  }
+  if (seq !== presetSeq) {
+    $("#preset").dataset.dropped = name; // a later choice (or an opened file) holds the form
+    return;
+  }
+  presetLoading(null);
+  setSpec(spec);
   state.preset = { name, json: JSON.stringify(state.spec), specName: state.spec.name };
+  $("#preset").dataset.loaded = name;
 }
 
 let persistTimer = 0;
@@ -298,7 +336,11 @@ function initShare() {
     const file = e.target.files[0];
     if (!file) return;
     try {
-      setSpec(JSON.parse(await file.text()));
+      const spec = JSON.parse(await file.text());
+      presetSeq++; // a preset still on its way must not replace the opened file
+      presetLoading(null);
+      delete $("#preset").dataset.loaded;
+      setSpec(spec);
       $("#preset").value = CUSTOM;
       $("#server-status").textContent = `opened ${file.name}`; // replaces an earlier file's error
     } catch (err) {

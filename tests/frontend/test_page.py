@@ -160,11 +160,14 @@ def test_design_page(page, server_url):
 
 
 def start_page(page, preset=None):
+    """The page with `preset` in the form and checked valid. The selector's value changes at the click, the
+    set-up only when the preset's answer is in: wait on `#preset[data-loaded]`, which the page sets then (a
+    wait on the value and on "valid" could see the previous preset's check, and an edit would be overwritten)."""
     page.goto("/")
     page.wait_for_selector("body[data-ready=true]")
     if preset:
         page.select_option("#preset", preset)
-        page.wait_for_function("p => document.getElementById('preset').value === p", arg=preset)
+    page.wait_for_selector(f'#preset[data-loaded="{preset or "thesis-2cyl-gas"}"]')
     page.wait_for_selector("#validation-status[data-state=valid]")
 
 
@@ -369,3 +372,41 @@ def test_a_run_off_its_nominal_speed_is_labelled_with_the_speed_it_ran_at(page):
     assert re.search(r"4000 rpm \(ran at 8\d{3} rpm\)", row.inner_text()), row.inner_text()
     names = [t["name"] for t in traces(page, "plot-omega")]
     assert any("ran at 8" in n for n in names), names
+
+
+SLOW_PRESET_JS = """
+// Hold the answer of GET /api/presets/<name> for window.presetDelays[name] ms (a loaded server, in order).
+window.presetDelays = {};
+const fetchOriginal = window.fetch;
+window.fetch = async (url, init) => {
+  const name = String(url).match(/\\/api\\/presets\\/([^/?]+)$/)?.[1];
+  const answer = await fetchOriginal(url, init);
+  if (name && window.presetDelays[name]) await new Promise((r) => setTimeout(r, window.presetDelays[name]));
+  return answer;
+};
+"""
+
+
+def test_a_slow_preset_is_not_marked_valid_early_nor_overwritten_by_an_earlier_answer(page):
+    """The race behind the flaky test above: the previous preset's check must not mark a preset valid that is
+    still on its way, the form takes no edit meanwhile (it would be overwritten), and of two presets chosen
+    quickly the later wins even when the earlier's answer comes last."""
+    page.add_init_script(SLOW_PRESET_JS)
+    start_page(page)
+    page.evaluate("() => { window.presetDelays['thesis-4cyl-gas'] = 1500; }")
+    page.select_option("#preset", "thesis-4cyl-gas")
+    badge = page.locator("#validation-status")
+    assert badge.get_attribute("data-state") == "checking" and "loading" in badge.inner_text()
+    assert page.get_by_label("Speed n [rpm]").is_disabled()
+    page.wait_for_selector('#preset[data-loaded="thesis-4cyl-gas"]')
+    page.wait_for_selector("#validation-status[data-state=valid]")
+    assert page.locator("#cylinder-table tr").count() == 1 + 4 and page.get_by_label("Speed n [rpm]").is_enabled()
+
+    page.evaluate("() => { window.presetDelays['thesis-1cyl-gas'] = 1500; }")
+    page.select_option("#preset", "thesis-1cyl-gas")  # held 1.5 s ...
+    page.select_option("#preset", "thesis-2cyl-gas")  # ... the later choice answers first
+    page.wait_for_selector('#preset[data-loaded="thesis-2cyl-gas"]')
+    page.wait_for_selector('#preset[data-dropped="thesis-1cyl-gas"]')  # the earlier answer came and was dropped
+    assert page.locator("#preset").input_value() == "thesis-2cyl-gas"
+    assert page.locator('#preset[data-loaded="thesis-2cyl-gas"]').count() == 1
+    assert page.locator("#cylinder-table tr").count() == 1 + 2
