@@ -93,7 +93,10 @@ def make_drive(spec: Cranktrain, options: RunupOptions, duration_s: float) -> Dr
 
 def dissipated_moment_nm(model, drive: Drive, sim) -> float:
     """The energy the chain's dampers took from the motion in ``sim`` over the angle crank 1 turned [Nm]:
-    :func:`engines.cranktrain_mbs.drivetrain.dissipated_power_w` with the absolute dampers about the ramp speed."""
+    :func:`engines.cranktrain_mbs.drivetrain.dissipated_power_w` with the absolute dampers about the ramp speed.
+    (The drive's own damper is left out: counting its ``D var(w)`` on the cyclic swing, or taking the speed error
+    out of the absolute dampers' share, overshot where the dual-mass flywheel leaves its resonance, 15 % off the
+    ramp instead of 8 %; on a single cylinder with 6 % irregularity it is worth 0.7 rpm.)"""
     power = dissipated_power_w(model.chain, sim, None)  # absolute dampers: d w^2 ...
     ramp = drive.w_from + drive.slope * np.minimum(sim.t, drive.duration)
     for body, d in model.chain.absolute:
@@ -190,10 +193,12 @@ def runup_step(spec: Cranktrain, options: RunupOptions) -> tuple[float, list[str
 def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progress=None) -> ModelResult:
     """Multibody run-up: the section moment amplitude per working cycle against the current speed.
 
+    The run starts from the steady state of the mean gas load at ``speed_from_rpm`` (:func:`replaced_load`).
     The gas force follows the speed: the run is integrated in segments of one revolution, each with the gas
     curve (:func:`engines.gas.pressure.gas_curve`, the interpolation over speed the frequency sweep uses) at
-    the speed expected in the middle of the segment, continued from the state where the last one ended. A
-    gas description without speed dependence runs in one piece."""
+    the speed expected in the segment (the last revolution's mean speed, extrapolated), continued from the
+    state where the last one ended; the drive's feed-forward is renewed with each segment. A run whose gas does
+    not depend on speed and (drive) whose chain has no damper runs in one piece."""
     options = options or RunupOptions()
     cycles = runup_cycles(spec, options)
     if cycles < MIN_RUNUP_CYCLES:
@@ -201,10 +206,10 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
         raise SpecError(f"options.{name}", f"the run-up would last {cycles:.2g} working cycles; it needs at least"
                                            f" {MIN_RUNUP_CYCLES} (the first settles): lower rate_rpm_per_s or widen"
                                            f" the speed range")
-    start_spec = spec.with_changes(speed_rpm=options.speed_from_rpm)
-    omega0, problem = initial_speed_rad_s(start_spec, MbsOptions())
+    described, spec = spec, replaced_load(spec)  # the run-up's own load (drive or reduced) replaces the description's
+    omega0, problem = initial_speed_rad_s(spec.with_changes(speed_rpm=options.speed_from_rpm), MbsOptions())
     if problem:
-        return failed("mbs-runup", spec, problem)
+        return failed("mbs-runup", described, problem)
     duration = (options.speed_to_rpm - options.speed_from_rpm) / options.rate_rpm_per_s
     if options.mode == "reduced_load":
         duration = options.max_time_s
@@ -254,14 +259,14 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
              "newton_iterations": sum(p.stats.newton_iterations for p in parts), "solve_wall_s": wall,
              "initial_speed_rad_s": omega0, **step_scalars, "segments": len(parts)}
     if sim.status == "cancelled":
-        return ModelResult(model="mbs-runup", spec=spec, status="cancelled", message="cancelled", scalars=stats)
+        return ModelResult(model="mbs-runup", spec=described, status="cancelled", message="cancelled", scalars=stats)
     if not sim.success:
-        return failed("mbs-runup", spec, f"multibody integration failed: {sim.message}", scalars=stats)
+        return failed("mbs-runup", described, f"multibody integration failed: {sim.message}", scalars=stats)
     h = shaft_histories(model, sim)
     windows = _window_amplitudes(h, math.radians(spec.cycle_deg), len(h.signals["section_moment_nm"]),
                                  model.chain.dual_mass_section)
     if windows["speed_rpm"].size == 0:
-        return failed("mbs-runup", spec, "the run-up covered fewer than two working cycles (the first settles):"
+        return failed("mbs-runup", described, "the run-up covered fewer than two working cycles (the first settles):"
                                          " lower rate_rpm_per_s or widen the speed range", scalars=stats)
     reached = float(rad_s_to_rpm(sim.velocity("crank1")[-1]))
     if drive is None and reached < 0.99 * options.speed_to_rpm:  # (a drive run: its ramp error below)
@@ -286,7 +291,17 @@ def run_mbs_runup(spec: Cranktrain, options: RunupOptions | None = None, progres
     peaks = [float(windows["speed_rpm"][int(np.argmax(a))]) if a.size else math.nan
              for a in windows["section_moment_amplitude_nm"]]
     scalars["section_moment_peak_speed_rpm"] = peaks
-    return ModelResult(model="mbs-runup", spec=spec, scalars=scalars, series=windows, warnings=warnings)
+    return ModelResult(model="mbs-runup", spec=described, scalars=scalars, series=windows, warnings=warnings)
+
+
+def replaced_load(spec: Cranktrain) -> Cranktrain:
+    """``spec`` with the load of kind ``mean_gas`` (its driveline kept): the state the run-up starts from, a steady
+    state at ``speed_from_rpm``, and the chain's static deflection under the mean gas moment. A ``damping`` or
+    ``constant`` load balances at one speed only; the run-up's drive (or reduced load) replaces it anyway."""
+    if spec.load.kind == "mean_gas":
+        return spec
+    return spec.with_changes(load=dataclasses.replace(spec.load, kind="mean_gas", moment_nm=None,
+                                                      coefficient_nms_per_rad=None))
 
 
 def runup_cycles(spec: Cranktrain, options: RunupOptions) -> float:

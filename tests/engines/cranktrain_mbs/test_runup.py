@@ -25,7 +25,7 @@ from engines.description.cranktrain import Cylinder
 from engines.description.layout import Throw
 from engines.kinetostatic.kinematics import slider_crank
 from engines.models import run_model
-from engines.presets import preset
+from engines.presets import PRESETS, preset
 from engines.rigid_shaft.energy import shaft_inertia_kgm2
 
 DMF = "example-i4-dual-mass-flywheel"
@@ -80,6 +80,28 @@ def test_absolute_dampers_do_not_drag_the_drive_off_its_ramp():
     assert result.scalars["drive_damping_nms_per_rad"] == pytest.approx(20.0 * drive_inertia_kgm2(spec), rel=1e-12)
 
 
+def test_a_damping_load_is_replaced_so_the_run_starts_at_speed_from():
+    """thesis-1cyl-gas has a damping load balanced at 4000 rpm; the run-up's drive replaces it, so the start is the
+    steady state of the mean gas load at speed_from_rpm (it started at the damping load's 4000 rpm before: the first
+    cycle 295 rpm above a ramp from 3200 rpm, 9 %)."""
+    spec = preset("thesis-1cyl-gas")
+    assert spec.load.kind == "damping"
+    options = RunupOptions(speed_from_rpm=3200, speed_to_rpm=4400, rate_rpm_per_s=2000)
+    result = run_mbs_runup(spec, options)
+    assert_follows_ramp(spec, result, options)
+    assert result.spec == spec  # the result names the description as given
+    assert result.scalars["initial_speed_rad_s"] == pytest.approx(2 * math.pi * 3200 / 60, rel=0.02)
+
+
+@pytest.mark.slow  # 13 presets, 0.3-5 s each compiled
+@pytest.mark.parametrize("name", [p for p in PRESETS if p not in (DMF, MENDES)])
+def test_every_preset_runs_up_on_its_ramp(name):
+    """From 0.8 to 1.1 times the nominal speed at 2000 rpm/s (the two drivetrain presets above, longer)."""
+    spec = preset(name)
+    options = {"speed_from_rpm": 0.8 * spec.speed_rpm, "speed_to_rpm": 1.1 * spec.speed_rpm, "rate_rpm_per_s": 2000}
+    assert_follows_ramp(spec, run_model("mbs-runup", spec, options), RunupOptions(**options))
+
+
 def test_shared_pins_run_up_through_the_model_table():
     """The V-twin's two rods on one pin (one throw, the flywheel lumped on it: no section) run up through
     run_model, which refused shared pins for the run-up before."""
@@ -95,9 +117,9 @@ def test_shared_pins_run_up_through_the_model_table():
 def test_dual_mass_flywheel_run_up_follows_its_ramp():
     """example-i4-dual-mass-flywheel 1000-2000 rpm at 1000 rpm/s: the load acts on the driveline behind the clutch
     and the arc spring. The drive before ended 1000-1700 rpm at 2000 rpm/s 190 rpm below the ramp (1507 of 1700
-    rpm: the absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 3.3 rpm (0.26 %,
-    3.5 % of a cycle's sweep) in the second cycle, where the arc-spring mode still rings from the start; then
-    below 0.7 rpm."""
+    rpm: the absolute dampers' drag 2 Nm s/rad x w against D = 14.4 Nm s/rad). Measured: largest error 0.7 rpm (0.05 %,
+    0.7 % of a cycle's sweep; 3.3 rpm in the second cycle when the chain started without its vibration, before
+    drivetrain.vibration_at_start)."""
     spec = preset(DMF)
     options = RunupOptions(speed_from_rpm=1000, speed_to_rpm=2000, rate_rpm_per_s=1000)
     result = run_mbs_runup(spec, options)
