@@ -32,8 +32,8 @@ damps the second mode of the Mendes engine 2.7 times too much (its free-end sect
 1800 rpm); the fit holds modes 1 and 2 within 0.03 %.
 
 Absolute dampers act on the vibration only, as in the frequency model: with a reference speed (the steady
-run: the nominal speed) a moment ``-d (w - w_ref)``, so a steady state has no drag ``d w``; without one (the
-run-up) a damper to the block, ``-d w``.
+run: the nominal speed; the run-up: the ramp speed) a moment ``-d (w - w_ref)``, so a steady state has no drag
+``d w``; without one (the run-up's ``reduced_load`` mode) a damper to the block, ``-d w``.
 
 The start: every body turns at the rigid speed, twisted by the static deflection of the mean moments (the
 mean gas moment of every throw against the load), the dual-mass flywheel on its spring curve, so a run does
