@@ -21,6 +21,8 @@ running" (goal below 20 ms):
   throughput); then the same sweep through a server whose CRANKSIM_DASK_SCHEDULER names a LocalCluster of 2
   worker processes (one thread each), preloaded as compose.yaml's workers are (``engines.studies.executors``:
   the engines imported and the kernels loaded when a worker starts), and the per-point time on each executor.
+  After each serial run, the cores the machine leaves free (two processes forked from this one solving at once):
+  each repeat's speed-up is printed next to them (the speed-up over the free cores is the pool's efficiency).
 
 - first MBS job as after ``make run`` on a fresh clone (issue 17, goal below 5 s): ``cranksim warm`` into an empty
   numba cache (the compilation ``make run`` does once; timed apart), a server started on it, an MBS job of
@@ -62,7 +64,7 @@ FIRST_MBS_TARGET_S = 5.0  # Issue 17: make run on a fresh clone, then the first 
 SWEEP_POINTS = 16  # Issue 17: MBS steady states of the API sweep.
 SWEEP_WORKERS = 2  # Processes of the API sweep's pool and workers of the Dask cluster.
 SWEEP_TARGET_RATIO = 1.7  # Issue 17: API sweep throughput over the serial sweep in one process.
-SWEEP_REPEATS = 2  # Serial and API sweeps run alternately this often; the best of each counts (shared cores).
+SWEEP_REPEATS = 3  # Serial and API sweeps run alternately this often; the best of each counts (shared cores).
 DASK_PRELOAD = "engines.studies.executors"  # Preload module of the Dask workers (as in compose.yaml).
 
 
@@ -253,16 +255,23 @@ def _solve(_=None) -> float:
     return time.perf_counter() - started
 
 
-def free_cores(single_s: float, solves: int = 4) -> float:
-    """Cores this run gets: 2 processes forked from this one solving ``solves`` times each, work over wall time."""
+def cores_pool():
+    """Two processes forked from this one (before it starts any thread), warm, for :func:`free_cores`."""
     import concurrent.futures as cf
     import multiprocessing
 
-    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
-        list(pool.map(_solve, range(2)))  # started and warm
-        started = time.perf_counter()
-        list(pool.map(_solve, range(2 * solves)))
-        return 2 * solves * single_s / (time.perf_counter() - started)
+    pool = cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork"))
+    list(pool.map(_solve, range(2)))  # started and warm
+    return pool
+
+
+def free_cores(pool, solves: int = 4) -> float:
+    """Cores this run gets: the 2 processes of ``pool`` solving ``solves`` times each, work (a solve alone, timed
+    just before: the best of 2) over wall time."""
+    single_s = min(pool.submit(_solve).result() for _ in range(2))
+    started = time.perf_counter()
+    list(pool.map(_solve, range(2 * solves)))
+    return 2 * solves * single_s / (time.perf_counter() - started)
 
 
 def sweep_options() -> dict:
@@ -285,14 +294,15 @@ def point_ms(scalars: dict) -> float:
     return statistics.median(row["wall_s"] for row in scalars["rows"]) * 1e3
 
 
-def sweep_runs(client: httpx.Client, spec, dask_client: httpx.Client | None) -> dict[str, list[tuple[float, float]]]:
+def sweep_runs(client: httpx.Client, spec, dask_client: httpx.Client | None, pool) -> dict[str, list]:
     """(seconds, median point ms) of each run: serial in this process, API on the pool, API on Dask, alternately."""
-    runs = {"serial": [], "pool": [], "dask": []}
+    runs = {"serial": [], "pool": [], "dask": [], "cores": []}
     for k in range(SWEEP_REPEATS):  # alternately, so that all see the same load of the machine
         started = time.perf_counter()
         serial = run_sweep(spec, SweepOptions(**{**sweep_options(), "executor": "serial"}))
         runs["serial"].append((time.perf_counter() - started, point_ms(serial.scalars)))
         assert serial.scalars["succeeded"] == SWEEP_POINTS
+        runs["cores"].append(free_cores(pool))
         api_s, scalars = api_sweep(client, f"sweep {k} {time.time()}")
         assert scalars["executor"] == "process", scalars["executor"]
         runs["pool"].append((api_s, point_ms(scalars)))
@@ -308,25 +318,31 @@ def sweep_section(client: httpx.Client, data_dir: Path) -> None:
     run_model("mbs", spec)  # warm-up of this process
     print(f"\nsweep of {SWEEP_POINTS} MBS steady states, thesis-2cyl-gas (submit to result; best of {SWEEP_REPEATS},"
           f" run alternately; {load()}):")
+    pool = cores_pool()
     try:
         from dask.distributed import LocalCluster
     except ImportError:
         print("  Dask: skipped (dask.distributed is not installed)")
-        runs = sweep_runs(client, spec, None)
+        runs = sweep_runs(client, spec, None, pool)
     else:
         with LocalCluster(n_workers=SWEEP_WORKERS, threads_per_worker=1, processes=True, dashboard_address=None,
                           preload=[DASK_PRELOAD]) as cl, \
                 Server(data_dir / "dask", workers=2, env={"CRANKSIM_DASK_SCHEDULER": cl.scheduler_address}) as server, \
                 httpx.Client(base_url=server.url, timeout=60) as dask_client:
             api_sweep(dask_client, f"dask warm-up {time.time()}")  # the Dask server's forkserver and spares started
-            runs = sweep_runs(client, spec, dask_client)
+            runs = sweep_runs(client, spec, dask_client, pool)
+    pool.shutdown()
     serial_s = min(t for t, _ in runs["serial"])
-    cores = free_cores(serial_s / SWEEP_POINTS)
+    cores = runs.pop("cores")
     labels = {"serial": "serial, this process", "pool": f"API, pool of {SWEEP_WORKERS} in the job",
               "dask": f"API, Dask LocalCluster of {SWEEP_WORKERS} processes"}
     for kind, values in runs.items():
         if not values:
             continue
+        if kind != "serial":  # per repeat: the speed-up over that repeat's serial run and over the cores it had
+            pairs = [(s_ / t_, c_) for (s_, _), (t_, _), c_ in zip(runs["serial"], values, cores, strict=True)]
+            per_run = ", ".join(f"{r:.2f}x with {c:.2f} cores free ({r / min(c, SWEEP_WORKERS):.0%})"
+                                for r, c in pairs)
         best = min(t for t, _ in values)
         line = (f"  {labels[kind]:<38}: {best:6.2f} s = {60.0 * SWEEP_POINTS / best:6.1f} points/min (runs"
                 f" {', '.join(f'{t:.2f}' for t, _ in values)} s; a point {', '.join(f'{p:.0f}' for _, p in values)}"
@@ -337,7 +353,10 @@ def sweep_section(client: httpx.Client, data_dir: Path) -> None:
             if kind == "pool":
                 line += f" ({'meets' if ratio >= SWEEP_TARGET_RATIO else 'MISSES'} the {SWEEP_TARGET_RATIO:g}x goal)"
         print(line)
-    print(f"  cores free for this run (2 forked processes solving at once): {cores:.2f} of 2; {load()}")
+        if kind != "serial":
+            print(f"    per repeat: {per_run}")
+    print(f"  cores free (2 processes forked from this one solving at once, after each serial run):"
+          f" {', '.join(f'{c:.2f}' for c in cores)} of 2; {load()}")
 
 
 def main() -> None:
