@@ -236,3 +236,23 @@ def test_dual_mass_flywheel_run_up_passes_its_resonance_on_the_stops():
     # the speeds are read per cycle: where they left the ramp by more than the tolerance the result says so
     off = np.abs(speed - np.asarray(series["ramp_speed_rpm"])) / np.asarray(series["ramp_speed_rpm"])
     assert (off.max() > RAMP_TOLERANCE) == any("left the ramp" in w for w in result.warnings)
+
+
+@pytest.mark.parametrize("name", ["thesis-2cyl-gas", "thesis-4cyl-gas"])
+def test_reduced_load_accelerates_as_the_net_moment_over_the_inertia(name):
+    """The thesis' run-up: a constant load of half the nominal mean gas moment; the cycle mean speeds rise at
+    ``(M_gas(w) - f M_gas(nominal)) / J`` (J with the exact mean of the oscillating inertia, M_gas at the mid speed
+    of the run; the section dampers take a share of a per mille). Measured: 0.02 % and 0.04 %."""
+    from engines.gas.pressure import mean_gas_moment_nm
+    from engines.torsion.assembly import equivalent_model
+
+    spec = preset(name)
+    options = {"mode": "reduced_load", "speed_from_rpm": 3000, "speed_to_rpm": 3600, "load_fraction": 0.5}
+    result = run_model("mbs-runup", spec, options)
+    assert result.ok, result.message
+    t, w = np.asarray(result.series["time_s"]), np.asarray(result.series["speed_rpm"]) * math.pi / 30.0
+    assert w[-1] >= 0.97 * 3600 * math.pi / 30.0  # it got there, by itself
+    net = float(mean_gas_moment_nm(spec.with_changes(speed_rpm=3300.0)).sum()) - 0.5 * float(
+        mean_gas_moment_nm(spec).sum())
+    expected = net / float(equivalent_model(spec, "exact_mean").inertia_kgm2.sum())
+    assert np.polyfit(t, w, 1)[0] == pytest.approx(expected, rel=2e-3)
