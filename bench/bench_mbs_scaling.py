@@ -9,7 +9,9 @@ from the rigid-shaft start, compiled path, default Newton tolerance:
   even firing).
 
 Columns, all measured in the same run, interleaved (each repeat runs every engine: old, dense, banded),
-best of REPEATS:
+best of REPEATS, in two clocks: the process's CPU time (what a run costs whoever else runs: on the 2 shared cores
+the other engineers' jobs take the CPU from a run for whole slices, which a wall-clock best-of does not filter
+out under sustained load) and wall-clock time:
 
 - ``old``: the code when issue 19 was filed (``BASELINE_COMMIT``, the parent of its first commit: dense LU,
   every Newton iteration evaluating the derivative blocks), unpacked with ``git archive`` into a directory of
@@ -26,7 +28,14 @@ The growth exponent is the least-squares slope of log(cost) over log(cylinders) 
 4 to 16. ``--quick`` measures 1 revolution, best of 2 (a smoke run). ``--calibrate`` times instead the LU kernels
 of ``engines.mbs.banded`` on the real iteration matrices of these engines in every candidate layout of
 ``structure.layout_candidates`` (and dense), prints them next to the cost model of ``structure.layout_cost``
-and fits its constants ``SOLVE_NS`` and ``FACTOR_NS`` again.
+and fits its constants ``SOLVE_NS`` and ``FACTOR_NS`` again. ``--compile`` measures the cold compilation of the
+kernels (each time into an empty ``NUMBA_CACHE_DIR``), the old code's and today's, alternating.
+
+BLAS runs on one thread in both processes (``BLAS_THREADS`` set before numpy starts, unless given): the
+integration is single-threaded, but the numpy setup of each run (the consistent start: dense LU and products
+of the N x N matrices) wakes OpenBLAS's threads, which then spin beside the compiled loop; on the 2 shared,
+loaded cores that took 0.3 s of CPU per run at 16 cylinders (489 instead of 84 us per step, CPU time).
+Run as part of ``python -m bench`` (numpy already started) the limit cannot apply: the bench says so.
 """
 
 from __future__ import annotations
@@ -43,7 +52,12 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+BLAS_LIMITED = "numpy" not in sys.modules  # else numpy's BLAS has started with its own thread count
+for _name in BLAS_THREADS:  # one BLAS thread here and in the worker (its environment is this one)
+    os.environ.setdefault(_name, "1")
+
+import numpy as np  # noqa: E402 - after the BLAS thread count
 
 INLINE = (1, 2, 4, 6, 8, 12, 16)
 V_ENGINES = (8, 12, 16)
@@ -178,12 +192,64 @@ def baseline_worker(path):
             break
         k = int(line)
         _, t_end, step = cases[k]
-        t0 = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         res = simulate(assemblies[k], t_end, step, path="compiled")
-        elapsed = time.perf_counter() - t0
+        cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
         s = res.stats
-        print(json.dumps({"elapsed": elapsed, "status": res.status, "q": res.q[-1].tolist(),
+        print(json.dumps({"wall": wall, "cpu": cpu, "status": res.status, "q": res.q[-1].tolist(),
                           "stats": [s.steps, s.newton_iterations, s.factorizations]}), flush=True)
+
+
+# ---- cold compilation (--compile) ------------------------------------------------------------------------
+COMPILE_FLAG = "--compile-worker"
+COMPILE_PRESET = "thesis-2cyl-gas"  # any cranktrain calls the same kernels
+
+
+def compile_worker(path):
+    """Under a fresh ``NUMBA_CACHE_DIR``: the first run with consistent reactions (``advance``, ``_recover``,
+    ``_reactions``, what ``cranksim warm`` compiles) and the first batch run (``advance_batch``), timed."""
+    import engines
+    from engines.mbs import simulate, simulate_batch
+
+    print(f"engines from {Path(engines.__file__).parent}", file=sys.stderr)
+    with open(path, "rb") as f:
+        system, step = pickle.load(f)
+    asm = system.assemble()
+    t0 = time.perf_counter()
+    simulate(asm, 5 * step, step, path="compiled", recover_multipliers=True)
+    t1 = time.perf_counter()
+    simulate_batch([asm, asm], 5 * step, step)
+    print(json.dumps({"run": t1 - t0, "batch": time.perf_counter() - t1}), flush=True)
+
+
+def compile_times(repeats=2):
+    """Cold compilation of the MBS kernels, the code of before against today's (alternating, best of ``repeats``)."""
+    from engines.cranktrain_mbs import MbsOptions, build_model
+    from engines.presets import preset
+
+    tree, message = baseline_tree()
+    print(f"old code: {message if tree else 'NOT MEASURED: ' + message}")
+    spec = preset(COMPILE_PRESET)
+    case = (build_model(spec, spec.omega_rad_s, MbsOptions()).system, 60.0 / spec.speed_rpm / STEPS_PER_REV)
+    trees = {"old": tree, "today": REPO} if tree else {"today": REPO}
+    best = {name: {"run": math.inf, "batch": math.inf} for name in trees}
+    with tempfile.TemporaryDirectory() as scratch:
+        path = Path(scratch) / "case.pkl"
+        path.write_bytes(pickle.dumps(case))
+        for k in range(repeats):
+            for name, root in trees.items():
+                cache = Path(scratch) / f"cache-{name}-{k}"
+                env = dict(os.environ, PYTHONPATH=str(root), NUMBA_CACHE_DIR=str(cache), CRANKSIM_NUMBA="1")
+                out = subprocess.run([sys.executable, str(Path(__file__).resolve()), COMPILE_FLAG, str(path)],
+                                     cwd=str(root), env=env, capture_output=True, text=True, check=True)
+                times = json.loads(out.stdout.strip().splitlines()[-1])
+                for key in best[name]:
+                    best[name][key] = min(best[name][key], times[key])
+                print(f"  {name:5s} run {times['run']:5.1f} s, batch {times['batch']:5.1f} s"
+                      f" (load {os.getloadavg()[0]:.2f})", flush=True)
+    for name, b in best.items():
+        print(f"{name:5s}: cold compile, first run with consistent reactions {b['run']:.1f} s + first batch"
+              f" {b['batch']:.1f} s = {b['run'] + b['batch']:.1f} s (best of {repeats})")
 
 
 # ---- calibration of the layout cost model (--calibrate) ---------------------------------------------------
@@ -292,14 +358,63 @@ def calibrate():
 
 
 # ---- today's code -------------------------------------------------------------------------------------------
+CLOCKS = ("cpu", "wall")  # process CPU time (what a run costs, whoever else runs), wall-clock time
+
+
 def timed(assembly, t_end, step):
+    """``({"cpu": s, "wall": s}, result)`` of one compiled run."""
     from engines.mbs import simulate
 
-    t0 = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     res = simulate(assembly, t_end, step, path="compiled")
-    elapsed = time.perf_counter() - t0
+    spent = {"cpu": time.process_time() - cpu, "wall": time.perf_counter() - wall}
     assert res.status == "success", res.message
-    return elapsed, res
+    return spent, res
+
+
+def _verdict(ok):
+    return "pass" if ok else "FAIL"
+
+
+def report(clock, runs, assemblies, best, res, old):
+    """The table and the targets in ``clock``'s times; returns ``{engine: {column: us/step}}``."""
+    us = {}
+    print(f"\n{clock} time per step [us]:")
+    print(f"{'engine':>6} {'N':>4} {'old':>7} {'dense':>7} {'banded':>7} {'auto':>7}  old / auto, auto layout: band"
+          f" (kl, ku) + border; old vs today")
+    for k, (label, system, _, steps) in enumerate(runs):
+        auto = system.assemble().layout.kind
+        cost = {name: best[k][name][clock] / steps * 1e6 for name in best[k]}
+        cost["auto"] = cost[auto]
+        us[label] = cost
+        band = assemblies[k]["banded"].layout
+        same = ""
+        if old[k] is not None:
+            s = res[k][auto].stats
+            q_new = res[k][auto].q[-1]
+            dq = np.abs(np.array(old[k]["q"]) - q_new).max() / max(np.abs(q_new).max(), 1e-300)
+            equal = old[k]["stats"] == [s.steps, s.newton_iterations, s.factorizations]
+            same = f"{'same' if equal else 'DIFFERENT'} iterations, final q to {dq:.1e}"
+        ratio = f"{cost['old'] / cost['auto']:5.2f}x" if old[k] is not None else "    -"
+        print(f"{label:>6} {band.size:4d} {cost['old']:7.1f} {cost['dense']:7.1f} {cost['banded']:7.1f}"
+              f" {cost['auto']:7.1f}  {ratio} {auto:6s} {band.nb} ({band.kl}, {band.ku}) + {band.k}; {same}")
+    large = [n for n in INLINE if n >= 4]
+    for name in ("old", "auto") if old[0] is not None else ("auto",):
+        slope = exponent(large, [us[f"I{n}"][name] for n in large])
+        ratio = us["I12"][name] / us["I4"][name]
+        print(f"inline, {name:4s}: growth exponent 4-16 cylinders {slope:.2f} (target <= 1.1:"
+              f" {_verdict(slope <= 1.1)}),"
+              f" 12 / 4 cylinders {ratio:.2f}x (target <= 3.5: {_verdict(ratio <= 3.5)}),"
+              f" 16 / 4 {us['I16'][name] / us['I4'][name]:.2f}x")
+    if old[0] is not None:
+        gain = us["I4"]["old"] / us["I4"]["auto"]
+        print(f"4 cylinders: today's auto {gain:.2f}x faster than the code of before (target >= 1.3: "
+              f"{_verdict(gain >= 1.3)}); V engines, old / auto: "
+              + ", ".join(f"V{n} {us[f'V{n}']['old'] / us[f'V{n}']['auto']:.2f}x" for n in V_ENGINES))
+    wrong = [label for label, cost in us.items() if cost["auto"] > 1.05 * min(cost["dense"], cost["banded"])]
+    print("auto picks the faster layout (within 5 %) at every size" if not wrong else
+          f"auto slower than the other layout by more than 5 % at: {', '.join(wrong)}")
+    return us
 
 
 def main(argv=()):
@@ -312,9 +427,12 @@ def main(argv=()):
     quick = "--quick" in argv
     revolutions, repeats = (1, 2) if quick else (REVOLUTIONS, REPEATS)
     print(f"load before: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f} (1, 5, 15 min)")
-    engines_ = engines_to_measure()
+    if not BLAS_LIMITED:
+        print("numpy started before this bench: its BLAS may spin threads beside the runs (run the bench alone,"
+              " python -m bench.bench_mbs_scaling)")
+    print("BLAS threads: " + ", ".join(f"{name}={os.environ.get(name)}" for name in BLAS_THREADS))
     cases, runs = [], []
-    for label, _, spec in engines_:
+    for label, _, spec in engines_to_measure():
         system = build_model(spec, spec.omega_rad_s, MbsOptions()).system
         step = 60.0 / spec.speed_rpm / STEPS_PER_REV
         steps = revolutions * STEPS_PER_REV
@@ -333,71 +451,43 @@ def main(argv=()):
     for (_, _, step, _), layouts in zip(runs, assemblies, strict=True):
         for asm in layouts.values():
             timed(asm, 5 * step, step)  # compile / load
-    best = [dict.fromkeys((*LAYOUTS, "old"), math.inf) for _ in runs]
+    best = [{name: dict.fromkeys(CLOCKS, math.inf) for name in (*LAYOUTS, "old")} for _ in runs]
     res = [{} for _ in runs]
     old = [None for _ in runs]
     loads = []
     try:
         for _ in range(repeats):  # every engine in each repeat: a burst of load spoils one repeat, not one engine
             for k, (_, _, step, steps) in enumerate(runs):
+                spent = {}
                 if baseline is not None:
                     old[k] = baseline.time(k)
                     assert old[k]["status"] == "success", old[k]
-                    best[k]["old"] = min(best[k]["old"], old[k]["elapsed"])
+                    spent["old"] = old[k]
                 for name, asm in assemblies[k].items():
-                    elapsed, res[k][name] = timed(asm, steps * step, step)
-                    best[k][name] = min(best[k][name], elapsed)
+                    spent[name], res[k][name] = timed(asm, steps * step, step)
+                for name, t in spent.items():
+                    for clock in CLOCKS:
+                        best[k][name][clock] = min(best[k][name][clock], t[clock])
             loads.append(os.getloadavg()[0])
     finally:
         if baseline is not None:
             baseline.close()
-    us = {}
-    print(f"{'engine':>6} {'N':>4} {'old':>7} {'dense':>7} {'banded':>7} {'auto':>7}  us/step; old / auto,"
-          f" auto layout, band, old vs today")
-    for k, (label, system, _, steps) in enumerate(runs):
+    for k in range(len(runs)):
         assert res[k]["dense"].stats == res[k]["banded"].stats
-        auto = system.assemble().layout.kind
-        cost = {name: best[k][name] / steps * 1e6 for name in best[k]}
-        cost["auto"] = cost[auto]
-        us[label] = cost
-        band = assemblies[k]["banded"].layout
-        same = ""
-        if old[k] is not None:
-            s = res[k][auto].stats
-            q_new = res[k][auto].q[-1]
-            dq = np.abs(np.array(old[k]["q"]) - q_new).max() / max(np.abs(q_new).max(), 1e-300)
-            equal = old[k]["stats"] == [s.steps, s.newton_iterations, s.factorizations]
-            same = f"{'same' if equal else 'DIFFERENT'} iterations, final q to {dq:.1e}"
-        ratio = f"{cost['old'] / cost['auto']:5.2f}x" if old[k] is not None else "    -"
-        print(f"{label:>6} {band.size:4d} {cost['old']:7.1f} {cost['dense']:7.1f} {cost['banded']:7.1f}"
-              f" {cost['auto']:7.1f}  {ratio} {auto:6s} {band.nb} (kl {band.kl}, ku {band.ku}) + {band.k}; {same}")
     print("1-minute load after each repeat: " + " ".join(f"{x:.2f}" for x in loads))
     print(f"load after: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f} (1, 5, 15 min)")
-    large = [n for n in INLINE if n >= 4]
-    for name in ("old", "auto"):
-        if name == "old" and baseline is None:
-            continue
-        cost = [us[f"I{n}"][name] for n in large]
-        print(f"inline, {name:4s}: growth exponent 4-16 cylinders {exponent(large, cost):.2f} (target <= 1.1: "
-              f"{'pass' if exponent(large, cost) <= 1.1 else 'FAIL'}), 12 / 4 cylinders "
-              f"{us['I12'][name] / us['I4'][name]:.2f}x (target <= 3.5: "
-              f"{'pass' if us['I12'][name] / us['I4'][name] <= 3.5 else 'FAIL'}), 16 / 4 "
-              f"{us['I16'][name] / us['I4'][name]:.2f}x")
-    if baseline is not None:
-        gain = us["I4"]["old"] / us["I4"]["auto"]
-        print(f"4 cylinders: today's auto {gain:.2f}x faster than the code of before in this run (target >= 1.3: "
-              f"{'pass' if gain >= 1.3 else 'FAIL'})")
-        print("V engines, old / auto: " + ", ".join(f"V{n} {us[f'V{n}']['old'] / us[f'V{n}']['auto']:.2f}x"
-                                                     for n in V_ENGINES))
-    wrong = [label for label, cost in us.items() if cost["auto"] > 1.05 * min(cost["dense"], cost["banded"])]
-    print("auto picks the faster layout (within 5 %) at every size" if not wrong else
-          f"auto slower than the other layout by more than 5 % at: {', '.join(wrong)}")
+    for clock in CLOCKS:
+        report(clock, runs, assemblies, best, res, old)
 
 
 if __name__ == "__main__":
     if sys.argv[1:2] == [WORKER_FLAG]:
         baseline_worker(sys.argv[2])
+    elif sys.argv[1:2] == [COMPILE_FLAG]:
+        compile_worker(sys.argv[2])
     elif "--calibrate" in sys.argv:
         calibrate()
+    elif "--compile" in sys.argv:
+        compile_times()
     else:
         main(sys.argv[1:])

@@ -11,7 +11,8 @@ collects it from the assembly tables, ``choose_layout`` orders the unknowns and 
 2. reverse Cuthill-McKee (``scipy.sparse.csgraph``) on the rest gives the band block, of ``kl``
    sub- and ``ku`` super-diagonals in the unsymmetric pattern;
 3. of the candidates (border sizes 0, 1, 2 ... hubs, ``layout_candidates``) the cheapest by ``layout_cost``
-   is compared with the dense factorization, and the band wins when it is ``BANDED_GAIN`` times cheaper.
+   is compared with the dense factorization, and the band wins when it is ``BANDED_GAIN`` times cheaper
+   (and narrower than its block: ``kl + ku < nb``; a wider one is a dense block in band storage).
    ``layout_cost`` counts the trips of the loops of ``banded``'s kernels (solve, and a share of one
    factorization) and weighs them by their measured time per trip (``SOLVE_NS``, ``FACTOR_NS``).
 
@@ -21,13 +22,16 @@ layout presets but the V-twin and the inline three, get the bordered band (thesi
 39 of bandwidth 10 + 10, border 11, the engine block and its neighbours; 16 cylinders: N = 182, band 176,
 border 6), as do shafts of many disks and long linkages; small systems (slider-crank, four-bar, pendulum,
 cranktrains of 1 and 2 cylinders, the example inline three and V-twin, whose bands span a third of N or
-more) and systems whose bodies are cross-linked far beyond a chain (every rotor coupled to every other)
-get the dense LU, where a band gains nothing. The 2-cylinder
+more) and systems whose bodies are cross-linked far beyond a chain (every rotor coupled to every other: the
+band as wide as the matrix) get the dense LU, where a band gains nothing (measured: the same time per step
+within 3 %, 1 cylinder, slider-crank, four-bar, pendulum, 12 and 30 cross-linked rotors). The 2-cylinder
 cranktrain (N = 28) is the break-even: both layouts cost the same there. ``MultibodySystem.assemble(
 structure=...)`` forces either (``constants.STRUCTURES``).
 
-``factorize`` is the numpy path's factorization in that layout (LAPACK ``dgbtrf``/``dgbtrs`` for the
-band, the same Schur complement as ``banded.bordered_factor``). When the band block is singular
+The numpy path takes the same layout; its cost per step is the Python assembly's, where dense and band
+hardly differ (4 cylinders: 3.2 ms per step dense, 3.3 ms banded; 8: 5.9 and 5.9; loaded cores).
+``Factorization`` is its factorization in that layout (LAPACK ``dgbtrf``/``dgbtrs`` for the band, the same
+Schur complement as ``banded.bordered_factor``). When the band block is singular
 although S is not (a hub whose removal over-constrains the rest), both paths fall back to dense.
 """
 
@@ -251,11 +255,16 @@ def choose_layout(assembly, structure=STRUCTURE_AUTO) -> Layout:
     N = assembly.n + assembly.m
     if structure == STRUCTURE_DENSE:
         return Layout.dense(N, "dense requested")
-    best = min(layout_candidates(assembly), key=lambda c: layout_cost(c.nb, c.kl, c.ku, c.k))
+    candidates = layout_candidates(assembly)
+    if structure == STRUCTURE_AUTO:  # a band as wide as its block is a dense block in band storage
+        candidates = [c for c in candidates if c.kl + c.ku < c.nb] or [candidates[0]]
+    best = min(candidates, key=lambda c: layout_cost(c.nb, c.kl, c.ku, c.k))
     cost = layout_cost(best.nb, best.kl, best.ku, best.k)
     nb, kl, ku = best.nb, best.kl, best.ku
     note = (f"N = {N}: band {nb} (kl = {kl}, ku = {ku}) + border {N - nb}, estimated {dense_cost(N) / cost:.1f}x"
             " cheaper than dense")
+    if structure == STRUCTURE_AUTO and best.kl + best.ku >= best.nb:
+        return Layout.dense(N, f"dense: {note} (a band as wide as its block)")
     if structure == STRUCTURE_AUTO and cost * BANDED_GAIN > dense_cost(N):
         return Layout.dense(N, f"dense: {note} (below {BANDED_GAIN:g}x)")
     return Layout(STRUCTURE_BANDED, best.pos, nb, kl, ku, N - nb, f"banded: {note}")

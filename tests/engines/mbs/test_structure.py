@@ -205,5 +205,5 @@ def test_inline_cranktrains_get_the_band_small_systems_the_dense_lu():
     assert build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout.kind == "banded"
     spec = preset("thesis-1cyl-gas")
     assert build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout.kind == "dense"
-    for system in (slider_crank(100.0), pendulum(0.3), four_bar(), _rotor_web()):
+    for system in (slider_crank(100.0), pendulum(0.3), four_bar(), _rotor_web(), _rotor_web(30)):
         assert system.assemble().layout.kind == "dense", system.assemble().layout.note
