@@ -9,9 +9,10 @@ from the rigid-shaft start, compiled path, default Newton tolerance:
   even firing).
 
 Columns, all measured in the same run, interleaved (each repeat runs every engine: old, dense, banded),
-best of REPEATS, in two clocks: the process's CPU time (what a run costs whoever else runs: on the 2 shared cores
-the other engineers' jobs take the CPU from a run for whole slices, which a wall-clock best-of does not filter
-out under sustained load) and wall-clock time:
+best of REPEATS, in two clocks: the process's CPU time (what a run costs, without the slices the other jobs on the
+2 shared cores take from it) and wall-clock time. Neither filters out co-runners that share the caches and the
+memory bandwidth: for a minute of such load both clocks gave 16 cylinders 489 instead of 84 us per step (the old
+code 320 instead of 210), so a run that looks off is to be repeated; the load after each repeat is printed.
 
 - ``old``: the code when issue 19 was filed (``BASELINE_COMMIT``, the parent of its first commit: dense LU,
   every Newton iteration evaluating the derivative blocks), unpacked with ``git archive`` into a directory of
@@ -30,12 +31,6 @@ of ``engines.mbs.banded`` on the real iteration matrices of these engines in eve
 ``structure.layout_candidates`` (and dense), prints them next to the cost model of ``structure.layout_cost``
 and fits its constants ``SOLVE_NS`` and ``FACTOR_NS`` again. ``--compile`` measures the cold compilation of the
 kernels (each time into an empty ``NUMBA_CACHE_DIR``), the old code's and today's, alternating.
-
-BLAS runs on one thread in both processes (``BLAS_THREADS`` set before numpy starts, unless given): the
-integration is single-threaded, but the numpy setup of each run (the consistent start: dense LU and products
-of the N x N matrices) wakes OpenBLAS's threads, which then spin beside the compiled loop; on the 2 shared,
-loaded cores that took 0.3 s of CPU per run at 16 cylinders (489 instead of 84 us per step, CPU time).
-Run as part of ``python -m bench`` (numpy already started) the limit cannot apply: the bench says so.
 """
 
 from __future__ import annotations
@@ -52,12 +47,7 @@ import tempfile
 import time
 from pathlib import Path
 
-BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-BLAS_LIMITED = "numpy" not in sys.modules  # else numpy's BLAS has started with its own thread count
-for _name in BLAS_THREADS:  # one BLAS thread here and in the worker (its environment is this one)
-    os.environ.setdefault(_name, "1")
-
-import numpy as np  # noqa: E402 - after the BLAS thread count
+import numpy as np
 
 INLINE = (1, 2, 4, 6, 8, 12, 16)
 V_ENGINES = (8, 12, 16)
@@ -427,10 +417,6 @@ def main(argv=()):
     quick = "--quick" in argv
     revolutions, repeats = (1, 2) if quick else (REVOLUTIONS, REPEATS)
     print(f"load before: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f} (1, 5, 15 min)")
-    if not BLAS_LIMITED:
-        print("numpy started before this bench: its BLAS may spin threads beside the runs (run the bench alone,"
-              " python -m bench.bench_mbs_scaling)")
-    print("BLAS threads: " + ", ".join(f"{name}={os.environ.get(name)}" for name in BLAS_THREADS))
     cases, runs = [], []
     for label, _, spec in engines_to_measure():
         system = build_model(spec, spec.omega_rad_s, MbsOptions()).system
