@@ -30,8 +30,12 @@ export function drawBearingPlots(run, mainEl, bigEndEl) {
     ? polarTraces(series.main_bearing_force_horizontal_n, series.main_bearing_force_vertical_n, "bearing") : [];
   const cyls = (series.cylinders ?? []).filter((c) => c.big_end_force_vertical_n);
   const big = cyls.length ? polarTraces(cyls.map((c) => c.big_end_force_horizontal_n), cyls.map((c) => c.big_end_force_vertical_n), "cylinder") : [];
-  window.Plotly.react(mainEl, main, { ...POLAR_LAYOUT });
-  window.Plotly.react(bigEndEl, big, { ...POLAR_LAYOUT });
+  const layout = (traces, what) => (traces.length ? { ...POLAR_LAYOUT } : { // no empty cartesian axes: a hint instead
+    ...POLAR_LAYOUT, xaxis: { visible: false }, yaxis: { visible: false },
+    annotations: [{ text: `Run Kinetostatic, Balance or MBS for the ${what}`, xref: "paper", yref: "paper", x: 0.5, y: 0.5,
+      showarrow: false, font: { color: "#888" } }] });
+  window.Plotly.react(mainEl, main, layout(main, "main-bearing loads"));
+  window.Plotly.react(bigEndEl, big, layout(big, "big-end loads"));
 }
 
 /** The table of free forces/moments per order before and after balancing of `run`. */

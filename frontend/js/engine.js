@@ -1,5 +1,6 @@
 // A picture of the engine (issue 15): front view with the crank star, the banks and their cylinders, the
-// counterweights and the balance shafts; a side view of the throws along the shaft; a firing diagram.
+// counterweights, the balance shafts and the engine mounts; a side view of the throws (and mounts) along the
+// shaft; a firing diagram.
 // Drawn from the description alone (no server call), so it follows every edit. Plain SVG.
 // Conventions (engines/description/layout.py): angles from the vertical in the direction of rotation
 // (clockwise on screen); the pin of throw j points at -angle_deg at shaft angle 0; a cylinder sits on its
@@ -10,6 +11,8 @@ const SIZE = 240; // Side of the front view [px].
 const SIDE_H = 70; // Height of the side view [px].
 const FIRING_H = 46; // Height of the firing diagram [px].
 const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
+const MOUNT_COLOUR = "#5d4037"; // Engine mounts (and their forces in the results).
+const MOUNT_REACH = 0.42; // The farthest mount from the crank axis sits this fraction of the view's side out.
 
 function el(name, attrs = {}, text) {
   const node = document.createElementNS(NS, name);
@@ -21,6 +24,19 @@ function el(name, attrs = {}, text) {
 const rad = (deg) => (deg * Math.PI) / 180;
 // Screen position of a point at `radius` in the direction `deg` from the vertical, clockwise.
 const at = (cx, cy, radius, deg) => [cx + radius * Math.sin(rad(deg)), cy - radius * Math.cos(rad(deg))];
+
+/** A mount's label: its name, or "mount k" as the engines name a blank one. */
+export const mountName = (m, k) => (m?.name ? m.name : `mount ${k + 1}`);
+
+/** A mount symbol: a triangle standing on hatched ground, its tip at (x, y). */
+function mountSymbol(x, y, k, name, view) {
+  const g = el("g", { class: `mount mount-${view}`, "data-mount": k + 1 });
+  g.append(el("title", {}, name));
+  g.append(el("path", { d: `M${x},${y} l-6,10 h12 z`, fill: MOUNT_COLOUR, "fill-opacity": 0.8, stroke: MOUNT_COLOUR }));
+  g.append(el("line", { x1: x - 8, y1: y + 11, x2: x + 8, y2: y + 11, stroke: MOUNT_COLOUR, "stroke-width": 1.5 }));
+  for (let i = -6; i <= 6; i += 4) g.append(el("line", { x1: x + i, y1: y + 11, x2: x + i - 3, y2: y + 15, stroke: MOUNT_COLOUR }));
+  return g;
+}
 
 /** The crank throws of a description: [{angle, z, cylinders: [k]}] (layout.cranks). */
 export function cranksOf(spec) {
@@ -87,15 +103,35 @@ function frontView(spec, cranks) {
     svg.append(el("line", { x1: x, y1: y, x2: ux, y2: uy, stroke: "#333", "stroke-width": 2 }));
     svg.append(el("text", { x, y: y + 24, "text-anchor": "middle", "font-size": 9 }, `${b.speed_ratio > 0 ? "+" : ""}${b.speed_ratio}×`));
   }
+  const mounts = spec.mounts ?? [];
+  if (mounts.length) { // lateral to the right (where the pins move after the top), vertical up; to a common scale
+    const reach = Math.max(1e-3, ...mounts.map((m) => Math.hypot(m.lateral_position_m ?? 0, m.vertical_position_m ?? 0)));
+    const scale = (MOUNT_REACH * SIZE) / reach;
+    mounts.forEach((m, k) => {
+      const mx = cx + (m.lateral_position_m ?? 0) * scale;
+      const my = Math.min(cy - (m.vertical_position_m ?? 0) * scale, SIZE - 30);
+      svg.append(mountSymbol(mx, my, k, mountName(m, k), "front"));
+      svg.append(el("text", { x: mx, y: my + 24, "text-anchor": "middle", "font-size": 8, fill: MOUNT_COLOUR, class: "mount-label" },
+        String(k + 1)));
+    });
+  }
   svg.append(el("text", { x: 6, y: SIZE - 6, "font-size": 9, fill: "#666" }, "front view at shaft angle 0, rotation clockwise"));
   return svg;
 }
 
+const NOMINAL_PITCH_M = 0.1; // Throws that share one axial position are drawn this far apart (and say so).
+const MOUNT_BAND_H = 26; // Extra height of the side view for the mounts [px].
+
 function sideView(spec, cranks) {
   const width = SIZE;
-  const svg = el("svg", { viewBox: `0 0 ${width} ${SIDE_H}`, width, height: SIDE_H, class: "engine-side", role: "img",
-    "aria-label": "Engine side view: throws along the shaft" });
-  const zs = cranks.map((c) => c.z).concat((spec.balancing?.balance_shafts ?? []).map((b) => b.axial_position_m ?? 0));
+  const mounts = spec.mounts ?? [];
+  const height = SIDE_H + (mounts.length ? MOUNT_BAND_H : 0);
+  const svg = el("svg", { viewBox: `0 0 ${width} ${height}`, width, height, class: "engine-side", role: "img",
+    "aria-label": "Engine side view: throws along the shaft" + (mounts.length ? " and the engine mounts" : "") });
+  const same = cranks.length > 1 && cranks.every((c) => c.z === cranks[0].z);
+  const zOf = (c, j) => (same ? c.z + (j - (cranks.length - 1) / 2) * NOMINAL_PITCH_M : c.z);
+  const zs = cranks.map(zOf).concat((spec.balancing?.balance_shafts ?? []).map((b) => b.axial_position_m ?? 0),
+    mounts.map((m) => m.axial_position_m ?? 0));
   const lo = Math.min(...zs, 0), hi = Math.max(...zs, lo + 1e-3);
   const x = (z) => 16 + ((z - lo) / (hi - lo)) * (width - 32);
   const mid = SIDE_H / 2;
@@ -103,12 +139,30 @@ function sideView(spec, cranks) {
   cranks.forEach((c, j) => {
     const colour = COLOURS[j % COLOURS.length];
     const h = -22 * Math.cos(rad(-c.angle));
-    svg.append(el("line", { x1: x(c.z), y1: mid, x2: x(c.z), y2: mid + h, stroke: colour, "stroke-width": 6, class: "side-throw" }));
-    svg.append(el("text", { x: x(c.z), y: SIDE_H - 3, "text-anchor": "middle", "font-size": 9 },
+    const xj = x(zOf(c, j));
+    svg.append(el("line", { x1: xj, y1: mid, x2: xj, y2: mid + h, stroke: colour, "stroke-width": 6, class: "side-throw" }));
+    svg.append(el("text", { x: xj, y: SIDE_H - 3, "text-anchor": "middle", "font-size": 9 },
       c.cylinders.map((k) => k + 1).join("+")));
   });
+  if (same) {
+    svg.append(el("text", { x: width - 4, y: 9, "text-anchor": "end", "font-size": 8, fill: "#a05a00", class: "side-note" },
+      "one axial position given: throws drawn side by side"));
+  }
   for (const b of spec.balancing?.balance_shafts ?? []) {
     svg.append(el("rect", { x: x(b.axial_position_m ?? 0) - 4, y: 3, width: 8, height: 8, fill: b.speed_ratio < 0 ? "#d62728" : "#2ca02c" }));
+  }
+  const labels = new Map(); // mounts at one axial position (left and right of the block) share one label
+  mounts.forEach((m, k) => {
+    const mx = x(m.axial_position_m ?? 0);
+    svg.append(mountSymbol(mx, SIDE_H + 1, k, mountName(m, k), "side"));
+    const key = mx.toFixed(1);
+    labels.set(key, [...(labels.get(key) ?? []), k + 1]);
+  });
+  for (const [key, numbers] of labels) {
+    const mx = Number(key);
+    const right = mx < width - 30;
+    svg.append(el("text", { x: right ? mx + 9 : mx - 9, y: SIDE_H + 9, "text-anchor": right ? "start" : "end", "font-size": 8,
+      fill: MOUNT_COLOUR, class: "mount-label" }, numbers.join(",")));
   }
   return svg;
 }
@@ -136,5 +190,11 @@ export function drawEngine(container, spec) {
   if (!container || !spec) return;
   const cranks = cranksOf(spec);
   container.replaceChildren(frontView(spec, cranks), sideView(spec, cranks), firingDiagram(spec));
-  container.dataset.signature = JSON.stringify([cranks, spec.balancing ?? {}]);
+  if (spec.mounts?.length) { // the key of the mount numbers in both views
+    const key = document.createElement("p");
+    key.className = "mount-key";
+    key.textContent = `Mounts (▲): ${spec.mounts.map((m, k) => `${k + 1} ${mountName(m, k)}`).join(" · ")}`;
+    container.append(key);
+  }
+  container.dataset.signature = JSON.stringify([cranks, spec.balancing ?? {}, spec.mounts ?? []]);
 }

@@ -171,7 +171,9 @@ function fillList(entry, obj, target) {
   const values = getPath(obj, entry.list) ?? [];
   const table = entry.table;
   const active = document.activeElement;
-  if (table.contains(active) && table.rows.length - 1 === values.length) return; // typing: keep the inputs
+  const applying = JSON.stringify(values.map((v) => columns.map(([, fs]) => applies(fs, v))));
+  if (table.contains(active) && table.rows.length - 1 === values.length && table.dataset.applying === applying) return; // typing: keep the inputs
+  table.dataset.applying = applying;
   [...table.querySelectorAll("tr")].forEach((tr) => tr.remove());
   const head = document.createElement("tr");
   for (const [name, fs] of columns) {
@@ -195,6 +197,11 @@ function fillList(entry, obj, target) {
       input.dataset.kind = kind;
       input.setAttribute("aria-label", `${labelOf(fs, name)} of row ${i + 1}`);
       input.value = display(fs, kind, value?.[name]);
+      if (!applies(fs, value)) { // e.g. a viscous damper's stiffness: shown, but not for this row
+        input.disabled = true;
+        input.placeholder = "n/a";
+        input.title = `only for ${fs["x-only-when"].field} ${fs["x-only-when"].values.join(" or ")}`;
+      }
       const err = document.createElement("span");
       err.className = "err";
       err.id = `${input.id}-err`;
@@ -206,7 +213,10 @@ function fillList(entry, obj, target) {
     const td = document.createElement("td");
     const remove = document.createElement("button");
     remove.type = "button";
-    remove.textContent = "Remove";
+    remove.textContent = "×"; // narrow: the row's inputs keep the width
+    remove.className = "icon";
+    remove.title = `Remove row ${i + 1}`;
+    remove.setAttribute("aria-label", `Remove row ${i + 1} of ${entry.fs.title || entry.list}`);
     remove.dataset.removeFrom = entry.list;
     remove.dataset.index = String(i);
     remove.dataset.target = target;

@@ -5,14 +5,17 @@ import { buildForm, buildOptions, showFieldErrors } from "./form.js";
 import { defaultObject, setDescriptionSchema } from "./schema.js";
 import { renderCylinders, bindCylinderInputs, expandCrankshaft } from "./cylinders.js";
 import { renderGasTables } from "./gas.js";
-import { drawResults, drawGasPreview, downloadPng, MODEL_STYLE } from "./plots.js";
+import { drawResults, drawGasPreview, downloadPng, MODEL_STYLE, sectionLabel } from "./plots.js";
 import { Runs, downloadText, slug } from "./runs.js";
-import { differenceRows } from "./results.js";
+import { differenceRows, splitResult } from "./results.js";
 import { renderDerived, renderDifferences } from "./tables.js";
 import { decodeSetup, encodeSetup, saveSetup, loadStoredSetup } from "./share.js";
 import { drawEngine } from "./engine.js";
 import { drawChain } from "./chain.js";
 import { drawBearingPlots, renderOrderTable } from "./balance.js";
+import { drawMounts } from "./mounts.js";
+import { renderSectionTable } from "./sections.js";
+import { renderProposals } from "./proposals.js";
 
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
 const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is asked.
@@ -60,6 +63,7 @@ function changed(path = "") {
   if (path === "gas.kind") renderGasTables($("#gas-tables"), state, changed);
   form.fill(state);
   if (path.startsWith("cylinders")) updateSectionSelects();
+  if (path.startsWith("mounts")) drawMounts(runs.visible(), $("#mounts-body"), $("#plot-mounts"), cycleDeg(), state.spec);
   drawEngine($("#engine-drawing"), state.spec);
   drawChain($("#chain-drawing"), state.spec);
   scheduleValidate();
@@ -224,16 +228,25 @@ function schedulePreview(spec) {
   }, PREVIEW_DEBOUNCE_MS);
 }
 
+/**
+ * The section selectors: the sections of the latest shown result that names them (`section_names`: the
+ * frequency model's order, crank sections first, then flywheel, driveline and free end), else the crank
+ * sections of the set-up.
+ */
 function updateSectionSelects() {
-  const n = Math.max(0, (state.spec?.cylinders?.length ?? 1) - 1);
+  const named = runs ? [...runs.visible()].reverse().flatMap((r) => splitResult(r.result))
+    .find((p) => Array.isArray(p.scalars.section_names) && p.scalars.section_names.length) : null;
+  const n = named ? named.scalars.section_names.length : Math.max(0, (state.spec?.cylinders?.length ?? 1) - 1);
+  const text = (k) => (named ? sectionLabel(named, k) : `section ${k + 1} (crank ${k + 1}–crank ${k + 2})`);
   for (const sel of [$("#section-select"), $("#sweep-section-select")]) {
     const keep = sel.value;
-    sel.replaceChildren(new Option("all", "all"), ...Array.from({ length: n }, (_, k) => new Option(`${k + 1} (${k + 1}–${k + 2})`, String(k + 1))));
+    sel.replaceChildren(new Option("all", "all"), ...Array.from({ length: n }, (_, k) => new Option(text(k), String(k + 1))));
     sel.value = [...sel.options].some((o) => o.value === keep) ? keep : "all";
   }
 }
 
 function redraw() {
+  updateSectionSelects();
   const visible = runs.visible();
   const sweep = state.models.find((m) => m.name === "frequency-sweep");
   const sweepOptions = { ...(sweep?.options ?? {}), ...(state.options["frequency-sweep"] ?? {}) };
@@ -242,8 +255,19 @@ function redraw() {
   const loads = [...visible].reverse().find((r) => ["balance", "kinetostatic", "mbs"].includes(r.model));
   drawBearingPlots(loads, $("#plot-main-bearings"), $("#plot-big-ends"));
   renderOrderTable($("#orders-body"), [...visible].reverse().find((r) => ["balance", "kinetostatic"].includes(r.model)));
+  drawMounts(visible, $("#mounts-body"), $("#plot-mounts"), cycleDeg(), state.spec);
+  renderSectionTable($("#sections-body"), visible);
+  renderProposals($("#proposals-body"), visible, state.models, applyProposal);
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");
+}
+
+/** Write a proposal of a design run into the set-up (a copy, so that a failing proposal changes nothing). */
+function applyProposal(mutate) {
+  const spec = structuredClone(state.spec);
+  mutate(spec);
+  setSpec(spec);
+  markCustom();
 }
 
 function onProgress(run) {

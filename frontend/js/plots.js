@@ -19,6 +19,7 @@ export const ANGLE_PLOTS = [
   { id: "plot-force", title: "Free force", y: "Free force [N]" },
   { id: "plot-torque", title: "Torque", y: "Torque [Nm]" },
   { id: "plot-section", title: "Torsional moment per section", y: "Section moment [Nm]" },
+  { id: "plot-moment", title: "Free moment", y: "Free moment [Nm]" },
 ];
 export const OTHER_PLOTS = [
   { id: "plot-sweep", title: "Torsional response against speed", x: "Speed [rpm]", y: "Section moment amplitude [Nm]" },
@@ -73,7 +74,7 @@ function line(part, run, x, y, suffix = "", extra = {}) {
     opacity,
     meta: { run: run.key, model: part.model, key: `${style.label} · ${run.tag}`, color, dash, width, opacity: style.opacity ?? 1 },
     showlegend: extra.showlegend ?? true,
-    hovertemplate: `%{x:.1f}, %{y:.4g}<extra>${style.label}</extra>`,
+    hovertemplate: `%{x:.1f}, %{y:.4g}<extra>${style.label}${suffix}</extra>`,
   };
 }
 
@@ -102,17 +103,27 @@ function angleCurves(runs, section) {
       add("plot-force", run, part, x, s.free_force_horizontal_n, " horizontal", { opacity: 0.55 });
     }
     if (s.torque_nm?.length === n) add("plot-torque", run, part, x, s.torque_nm);
+    if (s.free_moment_transverse_nm?.length === n) add("plot-moment", run, part, x, s.free_moment_transverse_nm, " pitch");
+    if (s.free_moment_vertical_nm?.length === n && s.free_moment_vertical_nm.some((v) => Math.abs(v) > 1e-9)) {
+      add("plot-moment", run, part, x, s.free_moment_vertical_nm, " yaw", { opacity: 0.55 });
+    }
     if (Array.isArray(s.section_moment_nm)) {
       s.section_moment_nm.forEach((arr, k) => {
         if (!Array.isArray(arr) || arr.length !== n) return;
         if (section !== "all" && Number(section) !== k + 1) return;
         const many = s.section_moment_nm.length > 1;
-        add("plot-section", run, part, x, arr, ` section ${k + 1}`,
+        add("plot-section", run, part, x, arr, ` ${sectionLabel(part, k)}`,
           { opacity: section === "all" && many ? 1 - 0.6 * k / (s.section_moment_nm.length - 1 || 1) : 1 });
       });
     }
   }
   return out;
+}
+
+/** "section 2 (crank 1-crank 2)": the section's number (as in the section selectors) and its name in the result. */
+export function sectionLabel(part, k) {
+  const name = part.scalars?.section_names?.[k];
+  return name ? `section ${k + 1} (${name})` : `section ${k + 1}`;
 }
 
 /** `y(x)` of a curve on a uniform grid over one cycle, at the angles `xq` (periodic linear interpolation). */
@@ -157,6 +168,7 @@ export function angleTraces(runs, section, { difference = false, cycleDeg = 720 
     : list.map((c) => line(c.part, c.run, c.x, c.y, c.suffix, c.extra))]));
 }
 
+const DESIGN_COLOURS = { "without damper": "#7f7f7f", "damper as given": "#1f77b4", "damper tuned": "#d62728" }; // damper-design envelopes
 const LABELLED_CRITICAL = 6; // Critical speeds marked in the sweep plot (the strongest orders).
 const CRITICAL_SPACING = 0.08; // Smallest distance between two marked critical speeds, fraction of the range.
 
@@ -168,16 +180,27 @@ function sweepFigure(runs, section) {
   for (const run of sweeps) {
     for (const part of splitResult(run.result)) {
       const s = part.series;
+      if (part.model === "damper-design") { // the envelope over all sections: without the damper, as given, tuned
+        for (const [key, what, dash] of [["envelope_without_nm", "without damper", "dot"], ["envelope_initial_nm", "damper as given", "dash"],
+          ["envelope_optimum_nm", "damper tuned", "solid"]]) {
+          if (!Array.isArray(s[key]) || s[key].length !== s.speed_rpm?.length) continue;
+          const trace = line(part, run, s.speed_rpm, s[key], ` ${what}`, { color: DESIGN_COLOURS[what] });
+          trace.line.dash = dash;
+          trace.name = `largest section moment, ${what}`;
+          traces.push(trace);
+        }
+        continue;
+      }
       if (!Array.isArray(s.speed_rpm) || !Array.isArray(s.section_moment_amplitude_nm)) continue;
       s.section_moment_amplitude_nm.forEach((arr, k) => {
         if (!Array.isArray(arr) || arr.length !== s.speed_rpm.length) return;
         if (section !== "all" && Number(section) !== k + 1) return;
         // One sweep: a colour per section. Several (sweep and run-up): colour per model, dash per section.
-        const trace = line(part, run, s.speed_rpm, arr, ` section ${k + 1}`, sweeps.length === 1 ? { color: PALETTE[k % PALETTE.length] } : {});
+        const trace = line(part, run, s.speed_rpm, arr, ` ${sectionLabel(part, k)}`, sweeps.length === 1 ? { color: PALETTE[k % PALETTE.length] } : {});
         if (sweeps.length > 1) trace.line.dash = DASHES[k % DASHES.length];
         if (sweeps.length === 1) {
           // Short names keep Plotly's legend to one row above the plot (the card title says what is shown).
-          trace.name = part.model === "frequency-sweep" ? `section ${k + 1}` : `section ${k + 1}, ${MODEL_STYLE[part.model]?.label ?? part.model}`;
+          trace.name = part.model === "frequency-sweep" ? sectionLabel(part, k) : `${sectionLabel(part, k)}, ${MODEL_STYLE[part.model]?.label ?? part.model}`;
           trace.line.dash = "solid";
         }
         traces.push(trace);
@@ -300,7 +323,7 @@ function renderAngleLegend(el, traces) {
   if (seen.size) {
     const note = document.createElement("span");
     note.className = "legend-note";
-    note.textContent = "Faint: horizontal free force; lighter: sections further from the flywheel.";
+    note.textContent = "Faint: horizontal free force, yaw moment; lighter: higher section numbers (hover a curve for its section).";
     el.append(note);
   }
 }
@@ -312,7 +335,8 @@ export function drawResults(runs, { section = "1", sweepSection = "all", options
     const reference = MODEL_STYLE[REFERENCE[p.id] ?? DEFAULT_REFERENCE].label;
     const empty = traces[p.id].length ? ""
       : difference ? `Difference view: run ${reference} and another model on the same set-up (or Compare)`
-        : p.id === "plot-section" ? "Run MBS, Frequency or Compare for section moments" : "Run Kinetostatic, MBS or Compare";
+        : p.id === "plot-section" ? "Run MBS, Frequency or Compare for section moments"
+          : p.id === "plot-moment" ? "Run Kinetostatic or Analytic for the free moments" : "Run Kinetostatic, MBS or Compare";
     const layout = angleLayout(difference ? `Δ ${p.y} (− ${reference})` : p.y, cycleDeg, empty);
     layout.showlegend = false;
     layout.margin.t = 10;

@@ -15,6 +15,12 @@ export function runTag(spec) {
   return `J_F=${fmt(jf ?? 0)} kg m² · ${fmt(spec.speed_rpm)} rpm`;
 }
 
+/** The options the user set for a run, short: "parametric=on, harmonics=80" ("" when none). */
+export function optionsTag(options) {
+  return Object.entries(options ?? {}).filter(([, v]) => v !== null && v !== undefined && typeof v !== "object")
+    .map(([k, v]) => `${k}=${v === true ? "on" : v === false ? "off" : typeof v === "number" ? fmt(v) : v}`).join(", ");
+}
+
 /**
  * The mean speed a run actually ran at, when it shows differently from the nominal speed (the MBS and
  * the rigid shaft report `mean_speed_rpm`; a comparison holds its models' scalars), else null.
@@ -40,6 +46,7 @@ export function legendTags(runs) {
     const parts = [`J_F=${fmt(r.spec.flywheel?.inertia_kgm2 ?? 0)} kg m²`];
     if (speed || actualSpeed(r) !== null) parts.push(`${fmt(r.spec.speed_rpm)} rpm${ranAt(r)}`);
     if (name && r.spec.name) parts.push(r.spec.name.slice(0, 24));
+    if (optionsTag(r.options)) parts.push(`[${optionsTag(r.options)}]`); // e.g. classic and parametric frequency told apart
     if (r.repeat > 1) parts.push(`(${r.repeat})`);
     return [r.key, parts.join(" · ")];
   }));
@@ -72,7 +79,8 @@ export class Runs {
 
   /** Submit `model` on a copy of `spec`; resolves when the job is finished. */
   async start(model, spec, options) {
-    const tag = runTag(spec);
+    const opts = optionsTag(options);
+    const tag = runTag(spec) + (opts ? ` · [${opts}]` : "");
     const base = `${MODEL_STYLE[model]?.label ?? model} · ${tag}`;
     const same = this.runs.filter((r) => r.baseName === base).length;
     const run = {

@@ -2,6 +2,11 @@
 
 import { derivedDisplay, fmt } from "./units.js";
 
+/** Replace the content of `container` with a muted hint, e.g. what to run to fill a result card. */
+export function showHint(container, text) {
+  container.replaceChildren(Object.assign(document.createElement("p"), { className: "muted", textContent: text }));
+}
+
 /** Fill the <dl> with the derived quantities (SI names converted to display units). */
 export function renderDerived(dl, derived) {
   dl.replaceChildren();
