@@ -390,6 +390,8 @@ async function main() {
   optionsForm = buildOptions(root, models.filter((m) => document.querySelector(`[data-model="${m.name}"]`)),
     { state: () => state, changed: optionsChanged });
   root.querySelector("#group-operation").after($("#group-cylinders"));
+  // The model options next to the derived values, not under 4000 px of set-up: the run buttons use them.
+  $("#setup .derived").after($("#group-solver"));
   $("#group-gas").append($("#gas-extra").content.cloneNode(true));
   bindCylinderInputs($("#cylinders"), state, changed);
   runs = new Runs($("#run-list"), { onChange: redraw, onProgress });

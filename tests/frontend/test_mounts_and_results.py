@@ -88,6 +88,8 @@ def test_sections_are_named_as_the_result_names_them_and_tabled(page):
 
 def test_a_flywheel_sizing_proposal_applies_to_the_set_up(page):
     start_page(page, "thesis-4cyl-gas")
+    # the model options sit under the derived values, above the drawings, not at the end of the long set-up
+    assert page.locator("#group-solver").bounding_box()["y"] < page.locator("#engine-drawing").bounding_box()["y"]
     row = run_to_end(page, "Flywheel sizing")
     assert row.get_attribute("data-status") == "succeeded", row.inner_text()
     item = page.locator('#proposals-body li[data-model="flywheel-sizing"]')
