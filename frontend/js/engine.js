@@ -8,6 +8,7 @@
 
 const NS = "http://www.w3.org/2000/svg";
 const SIZE = 240; // Side of the front view [px].
+const PAD = 26; // Extra width each side of the front view [px].
 const SIDE_H = 70; // Height of the side view [px].
 const FIRING_H = 46; // Height of the firing diagram [px].
 const COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
@@ -50,7 +51,8 @@ export function cranksOf(spec) {
 }
 
 function frontView(spec, cranks) {
-  const svg = el("svg", { viewBox: `0 0 ${SIZE} ${SIZE}`, width: SIZE, height: SIZE, class: "engine-front",
+  // PAD each side: a flat (boxer) or wide-V bank reaches past the square, its label further still.
+  const svg = el("svg", { viewBox: `${-PAD} 0 ${SIZE + 2 * PAD} ${SIZE}`, width: SIZE + 2 * PAD, height: SIZE, class: "engine-front",
     role: "img", "aria-label": "Engine front view: crank star, banks and cylinders" });
   const cx = SIZE / 2, cy = SIZE * 0.62, crank = 26, rod = 62;
   const banks = [...new Set((spec.cylinders ?? []).map((c) => c.bank_deg ?? 0))];
@@ -63,7 +65,8 @@ function frontView(spec, cranks) {
     const [tx, ty] = at(cx, cy, crank + rod + 44, bank);
     const side = Math.sin(rad(bank));
     const anchor = side < -0.3 ? "start" : side > 0.3 ? "end" : "middle"; // anchored inwards: stays in view
-    svg.append(el("text", { x: tx, y: Math.max(ty, 10), "text-anchor": anchor, "font-size": 10, class: "bank-label" },
+    const lx = anchor === "start" ? Math.max(tx, 2 - PAD) : anchor === "end" ? Math.min(tx, SIZE + PAD - 2) : tx;
+    svg.append(el("text", { x: lx, y: Math.max(ty, 10), "text-anchor": anchor, "font-size": 10, class: "bank-label" },
       `${numbers.join(",")} (${bank}°)`));
   }
   svg.append(el("circle", { cx, cy, r: crank + 6, fill: "none", stroke: "#bbb", "stroke-dasharray": "3 3" }));
