@@ -177,7 +177,14 @@ def cmd_serve(args) -> int:
 
     from backend.main import create_app
 
-    uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port)
+    app = create_app(workers=args.workers)
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig, frame):  # SIGINT, SIGTERM: answer the requests waiting for a job first,
+            app.state.waiters.release()  # or uvicorn would wait for them (up to their wait) before it exits
+            super().handle_exit(sig, frame)
+
+    Server(uvicorn.Config(app, host=args.host, port=args.port)).run()
     return 0
 
 

@@ -19,6 +19,7 @@ from starlette.routing import Match, Mount
 import frontend
 from backend import __version__
 from backend.api.main import api_router
+from backend.api.routes.jobs import Waiters
 from backend.core.config import Settings
 from backend.core.errors import install_error_handlers
 from backend.jobs.runner import JobRunner
@@ -80,6 +81,7 @@ def create_app(workers: int | None = None, settings: Settings | None = None) -> 
     app = FastAPIOffline(title="cranksim", version=__version__, lifespan=lifespan, static_url=DOCS_ASSETS,
                          description="Conceptual design of engine cranktrains: run models as jobs, read their results.")
     app.state.settings = settings
+    app.state.waiters = Waiters()  # released by ``cranksim serve`` when it is told to stop
     install_error_handlers(app)
     app.include_router(api_router, prefix="/api")
     app.add_middleware(JsonGuardMiddleware)  # inside the body limit: sees bounded bodies only

@@ -112,3 +112,26 @@ def test_real_server_token(tmp_path, spec):
         assert r.status_code == 401 and r.json()["error"] == "unauthorized"
         r = httpx.get(f"{server.url}/api/jobs", headers={"Authorization": "Bearer t0ken"})
         assert r.status_code == 200
+
+
+def test_a_stopping_server_answers_the_requests_waiting_for_a_job(tmp_path, spec):
+    """SIGTERM while a request waits (``?wait=30``) for a running job: the request gets the job as it is and the
+    server exits at once (uvicorn would otherwise wait for that request before it exits)."""
+    import threading
+
+    server = Server(tmp_path / "data", env=TEST_ENV).start()
+    try:
+        with httpx.Client(base_url=server.url, timeout=60) as client:
+            job_id = submit(client, SLEEP, spec, {"duration_s": 60})
+            wait_for(client, job_id, ("running",))
+            answers = []
+            waiter = threading.Thread(target=lambda: answers.append(
+                httpx.get(f"{server.url}/api/jobs/{job_id}", params={"wait": 30}, timeout=60)))
+            waiter.start()
+            time.sleep(0.5)  # the request is waiting
+            server.process.send_signal(__import__("signal").SIGTERM)
+            server.process.wait(10)  # Server.stop would SIGKILL after 15 s
+            waiter.join(10)
+        assert answers and answers[0].status_code == 200 and answers[0].json()["status"] == "running"
+    finally:
+        server.stop()

@@ -1,12 +1,13 @@
 """The job routes. A client learns of a job's end by polling its status or, with ``wait``, by one request that
 answers as soon as the job is final (the store notifies it, :meth:`JobStore.watch`): ``GET /api/jobs/{id}?wait=S``
-and ``GET /api/jobs/{id}/result?wait=S`` hold the request up to S seconds (at most MAX_WAIT_S) and no thread."""
+and ``GET /api/jobs/{id}/result?wait=S`` hold the request up to S seconds (at most MAX_WAIT_S) and no thread.
+A server that is stopping answers waiting requests at once (:class:`Waiters`), so they do not hold up its exit."""
 
 import asyncio
 import json
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse
 from starlette.concurrency import run_in_threadpool
 
@@ -51,10 +52,37 @@ def list_jobs(store: StoreDep, limit: Annotated[int, Query(ge=1, le=1000)] = 50,
     return JobsPublic(data=[public(j) for j in jobs], count=count)
 
 
-async def _final_job(store: JobStore, job_id: str, wait_s: float) -> JobRecord:
-    """The job (404 if unknown) once it is final or ``wait_s`` has passed, whichever comes first."""
+class Waiters:
+    """The requests of an app that wait for a job (``app.state.waiters``); :meth:`release` answers them all now and
+    every later one at once (the server is stopping: it waits for open requests before it exits)."""
+
+    def __init__(self):
+        self._events: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
+        self.released = False
+
+    def add(self, loop: asyncio.AbstractEventLoop, event: asyncio.Event) -> None:
+        self._events.add((loop, event))
+        if self.released:
+            event.set()
+
+    def discard(self, loop: asyncio.AbstractEventLoop, event: asyncio.Event) -> None:
+        self._events.discard((loop, event))
+
+    def release(self) -> None:
+        """From any thread (a signal handler included)."""
+        self.released = True
+        for loop, event in list(self._events):
+            try:
+                loop.call_soon_threadsafe(event.set)
+            except RuntimeError:  # that loop is closed
+                pass
+
+
+async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waiters | None = None) -> JobRecord:
+    """The job (404 if unknown) once it is final or ``wait_s`` has passed, whichever comes first (or once
+    ``waiters`` is released)."""
     job = await run_in_threadpool(_job, store, job_id)
-    if job.final or wait_s <= 0:
+    if job.final or wait_s <= 0 or (waiters is not None and waiters.released):
         return job
     loop = asyncio.get_running_loop()
     done = asyncio.Event()
@@ -63,6 +91,8 @@ async def _final_job(store: JobStore, job_id: str, wait_s: float) -> JobRecord:
         loop.call_soon_threadsafe(done.set)
 
     store.watch(job_id, notify)
+    if waiters is not None:
+        waiters.add(loop, done)
     try:
         job = await run_in_threadpool(_job, store, job_id)  # it may have ended before the watch was set
         if not job.final:
@@ -73,13 +103,19 @@ async def _final_job(store: JobStore, job_id: str, wait_s: float) -> JobRecord:
             job = await run_in_threadpool(_job, store, job_id)
     finally:
         store.unwatch(job_id, notify)
+        if waiters is not None:
+            waiters.discard(loop, done)
     return job
 
 
 @router.get("/{job_id}", response_model=JobPublic, responses=responses(404, 422))
-async def get_job(job_id: str, store: StoreDep, wait: WaitQuery = 0.0):
+async def get_job(job_id: str, store: StoreDep, request: Request, wait: WaitQuery = 0.0):
     """Status, progress, message, times of one job; with ``wait``, as soon as it is final (or after ``wait`` s)."""
-    return public(await _final_job(store, job_id, wait))
+    return public(await _final_job(store, job_id, wait, _waiters(request)))
+
+
+def _waiters(request: Request) -> Waiters | None:
+    return getattr(request.app.state, "waiters", None)
 
 
 def _result_text(store: JobStore, job: JobRecord) -> bytes:
@@ -94,11 +130,11 @@ def _result_text(store: JobStore, job: JobRecord) -> bytes:
 
 @router.get("/{job_id}/result", response_model=ResultPublic,
             responses={**responses(404, 409, 422), 200: {"content": {"text/csv": {}}}})
-async def get_result(job_id: str, store: StoreDep, format: Literal["json", "csv"] = "json",  # noqa: A002
-                     wait: WaitQuery = 0.0):
+async def get_result(job_id: str, store: StoreDep, request: Request,
+                     format: Literal["json", "csv"] = "json", wait: WaitQuery = 0.0):  # noqa: A002
     """The result JSON (the CLI's contract, sent as stored), or its series as CSV; 409 while there is no result.
     With ``wait``, the request waits up to ``wait`` s for the job to be final first."""
-    job = await _final_job(store, job_id, wait)
+    job = await _final_job(store, job_id, wait, _waiters(request))
     text = await run_in_threadpool(_result_text, store, job)
     if format == "csv":
         csv = await run_in_threadpool(lambda: result_csv(json.loads(text)))
