@@ -28,8 +28,13 @@ running" (goal below 20 ms):
   numba cache (the compilation ``make run`` does once; timed apart), a server started on it, an MBS job of
   thesis-2cyl-gas submitted as soon as it answers: submit to result.
 
-Run: ``python -m bench.bench_api [--jobs 50] [--workers N] [--no-sweep | --only latency|sweep|first]`` (from the
-repository root).
+- with ``--baseline-tree DIR`` (the source tree of another commit: ``git archive <commit> | tar -x -C DIR``): the
+  kinetostatic submit to result on that tree's server and on this one's, alternately in one run (both with
+  CRANKSIM_NUMBA=0: the model does not use the kernels, and the older tree's cache would compile in the
+  background meanwhile); the older server is asked by polling every 2 ms, this one also by waiting.
+
+Run: ``python -m bench.bench_api [--jobs 50] [--workers N] [--no-sweep | --only latency|sweep|first]
+[--baseline-tree DIR]`` (from the repository root).
 """
 
 import argparse
@@ -37,6 +42,7 @@ import asyncio
 import os
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
 from datetime import datetime
@@ -249,6 +255,33 @@ def first_mbs_section(data_dir: Path) -> None:
           f" {timings} s")
 
 
+def baseline_section(tree: Path, data_dir: Path, count: int = LATENCY_JOBS) -> None:
+    """Kinetostatic submit to result on the server of source tree ``tree`` and on this one's, alternately."""
+    here = Path(__file__).resolve().parents[1]
+    spec = to_dict(preset("thesis-4cyl-gas"))
+    command = [sys.executable, "-m", "backend.cli"]
+    env = {"CRANKSIM_NUMBA": "0", "PYTHONSAFEPATH": "1"}
+    with Server(data_dir / "baseline", command=command, cwd=tree, env={**env, "PYTHONPATH": str(tree)}) as old, \
+            Server(data_dir / "current", command=command, cwd=here, env={**env, "PYTHONPATH": str(here)}) as new, \
+            httpx.Client(base_url=old.url, timeout=30) as old_client, \
+            httpx.Client(base_url=new.url, timeout=30) as new_client:
+        clients = {f"{tree.name}, polling": (old_client, True), "this tree, polling": (new_client, True),
+                   "this tree, waiting": (new_client, False)}
+        times = {name: [] for name in clients}
+        print(f"\nkinetostatic submit to result, the server of {tree} and this one alternately ({load()}):")
+        for k in range(count + 1):
+            for name, (client, poll) in clients.items():
+                body = {"model": "kinetostatic", "spec": dict(spec, name=f"baseline {k} {time.time()}")}
+                time.sleep(IDLE_S)
+                elapsed, job = submit_to_result(client, body, poll=poll)
+                assert job["status"] == "succeeded", job["message"]
+                if k:  # the first round starts the servers' forkservers and spares
+                    times[name].append(elapsed)
+        for name, values in times.items():
+            print("  " + summary(name, values))
+        print(f"  {load()}")
+
+
 def _solve(_=None) -> float:
     started = time.perf_counter()
     run_model("mbs", preset("thesis-2cyl-gas"))
@@ -365,11 +398,15 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--no-sweep", action="store_true", help="skip the sweep section")
     parser.add_argument("--only", choices=("latency", "sweep", "first"), help="run only that section")
+    parser.add_argument("--baseline-tree", type=Path, help="also: kinetostatic submit to result against the server"
+                        " of this source tree (another commit's), alternately")
     args = parser.parse_args()
     spec = to_dict(preset("thesis-4cyl-gas"))
     with tempfile.TemporaryDirectory() as tmp, Server(Path(tmp) / "data", workers=args.workers) as server:
         with httpx.Client(base_url=server.url, timeout=30) as client:
             wait_all(client, [client.post("/api/jobs", json={"model": "kinetostatic", "spec": spec}).json()["id"]])
+            if args.baseline_tree and args.only in (None, "latency"):
+                baseline_section(args.baseline_tree.resolve(), Path(tmp))
             if args.only == "sweep":
                 sweep_section(client, Path(tmp))
                 return
