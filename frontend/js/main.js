@@ -20,6 +20,7 @@ import { renderProposals } from "./proposals.js";
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
 const VALIDATE_DEBOUNCE_MS = 300; // Pause after typing before /api/validate is asked.
 const PREVIEW_DEBOUNCE_MS = 500; // Pause after a valid set-up before the gas preview job.
+const FIRST_CHECK_WAIT_MS = 3000; // Longest wait for the first check before Plotly.js is run anyway.
 const CUSTOM = "custom"; // Preset selector value once the set-up is edited (or opened from a file).
 
 // Paths of the description drawn by their own editors (cylinders.js, gas.js), not by the generic form.
@@ -36,6 +37,26 @@ let runs;
 let validateSeq = 0;
 let validateTimer = 0;
 let previewTimer = 0;
+
+/**
+ * Plotly.js, preloaded by index.html (`#plotly-js`) and run by `loadPlotly()` once the set-up form is up and
+ * checked: the form, its check and the drawings do not wait for its 3.7 MB (~1 s to parse on a cold cache, during
+ * which the page would take no input); everything that plots waits on this promise.
+ */
+let plotlyLoad;
+const plotlyReady = new Promise((resolve, reject) => { plotlyLoad = { resolve, reject }; });
+
+function loadPlotly() {
+  if (document.getElementById("plotly-run")) return plotlyReady;
+  const script = document.createElement("script");
+  script.id = "plotly-run";
+  script.src = document.getElementById("plotly-js").href;
+  script.addEventListener("load", () => (globalThis.Plotly ? plotlyLoad.resolve(globalThis.Plotly)
+    : plotlyLoad.reject(new Error("Plotly.js loaded without defining Plotly"))));
+  script.addEventListener("error", () => plotlyLoad.reject(new Error("Plotly.js did not load")));
+  document.head.append(script);
+  return plotlyReady;
+}
 
 const cycleDeg = () => (state.spec?.cycle === "two_stroke" ? 360 : 720);
 
@@ -201,6 +222,18 @@ async function runValidate() {
   }
 }
 
+/** Resolves when the badge leaves "checking" (the first check of the loaded set-up is shown), at most after 3 s. */
+function firstCheck() {
+  const badge = $("#validation-status");
+  return new Promise((resolve) => {
+    if (badge.dataset.state !== "checking") return resolve();
+    const done = () => { observer.disconnect(); clearTimeout(timer); resolve(); };
+    const observer = new MutationObserver(() => badge.dataset.state !== "checking" && done());
+    const timer = setTimeout(done, FIRST_CHECK_WAIT_MS);
+    observer.observe(badge, { attributes: true, attributeFilter: ["data-state"] });
+  });
+}
+
 function setStatus(kind, text) {
   const badge = $("#validation-status");
   badge.dataset.state = kind;
@@ -221,7 +254,11 @@ function schedulePreview(spec) {
         await new Promise((r) => setTimeout(r, 150));
         status = await api.getJob(job.id);
       }
-      if (status.status === "succeeded") drawGasPreview("plot-gas", await api.getResult(job.id), spec);
+      if (status.status === "succeeded") {
+        const result = await api.getResult(job.id);
+        await plotlyReady;
+        drawGasPreview("plot-gas", result, spec);
+      }
     } catch {
       state.lastPreviewKey = "";
     }
@@ -245,7 +282,14 @@ function updateSectionSelects() {
   }
 }
 
+let redrawQueued = false;
+
 function redraw() {
+  if (!globalThis.Plotly) { // a run that ends before Plotly.js is there is drawn once it is
+    if (!redrawQueued) plotlyReady.then(() => { redrawQueued = false; redraw(); });
+    redrawQueued = true;
+    return;
+  }
   updateSectionSelects();
   const visible = runs.visible();
   const sweep = state.models.find((m) => m.name === "frequency-sweep");
@@ -403,7 +447,7 @@ async function main() {
   initShare();
   api.getHealth().then((h) => { $("#server-status").textContent = `server ${h.status} · ${h.version ?? ""}`; }).catch(() => { $("#server-status").textContent = "server unreachable"; });
 
-  drawGasPreview("plot-gas", null, {});
+  plotlyReady.then(() => drawGasPreview("plot-gas", null, {}));
   const fromUrl = decodeSetup(location.hash);
   const stored = fromUrl ? null : loadStoredSetup();
   initModels();
@@ -414,6 +458,8 @@ async function main() {
   } else {
     await initPresets(DEFAULT_PRESET);
   }
+  await firstCheck(); // the form is up and checked (or failed its check) before Plotly.js takes the main thread
+  await loadPlotly();
   redraw();
   document.body.dataset.ready = "true";
 }

@@ -55,7 +55,9 @@ def test_one_pinned_plotly_for_page_and_report():
     assert vendored.exists(), "frontend/vendor must hold the pinned plotly.js"
     assert f"plotly.js v{PLOTLY_VERSION}" in vendored.read_text(encoding="utf-8")[:200]
     assert frontend.PLOTLY_JS == f"vendor/plotly-{PLOTLY_VERSION}.min.js"
-    assert f'<script src="{frontend.PLOTLY_JS}"' in (FRONTEND / "index.html").read_text(encoding="utf-8")
+    # preloaded by the page, run by js/main.js once the form is up (test_form_is_up_before_plotly_runs)
+    assert f'<link rel="preload" id="plotly-js" href="{frontend.PLOTLY_JS}" as="script">' in (
+        FRONTEND / "index.html").read_text(encoding="utf-8")
     assert plotly_js() == vendored.read_text(encoding="utf-8")  # the report inlines the same copy
     assert len(list((FRONTEND / "vendor").glob("plotly*.js"))) == 1
 
@@ -410,3 +412,28 @@ def test_a_slow_preset_is_not_marked_valid_early_nor_overwritten_by_an_earlier_a
     assert page.locator("#preset").input_value() == "thesis-2cyl-gas"
     assert page.locator('#preset[data-loaded="thesis-2cyl-gas"]').count() == 1
     assert page.locator("#cylinder-table tr").count() == 1 + 2
+
+
+ORDER_JS = """
+// The order in which the page reaches its states, as seen by a MutationObserver from the first byte.
+window.__marks = [];
+new MutationObserver(() => {
+  const seen = (what) => window.__marks.includes(what);
+  const badge = document.getElementById("validation-status");
+  if (badge?.dataset.state === "valid" && !seen("valid")) window.__marks.push("valid");
+  if (document.getElementById("plotly-run") && !seen("plotly started")) window.__marks.push("plotly started");
+  if (window.Plotly && !seen("plotly")) window.__marks.push("plotly");
+}).observe(document, { subtree: true, childList: true, attributes: true });
+"""
+
+
+def test_form_is_up_before_plotly_runs(page):
+    """Plotly.js (3.7 MB, ~1 s of parsing on a cold cache, the main thread held meanwhile) is only preloaded by
+    index.html; the page runs it once the set-up form is filled and checked, so the form shows first."""
+    page.add_init_script(ORDER_JS)
+    start_page(page)
+    page.wait_for_selector("body[data-ready=true]")
+    assert page.evaluate("() => window.__marks") == ["valid", "plotly started", "plotly"]
+    assert page.evaluate("() => document.querySelectorAll('script[src*=plotly]').length") == 1
+    assert page.evaluate("() => (document.getElementById('plot-torque').data || []).length") == 0  # drawn empty
+    assert page.locator("#plot-torque .main-svg").count() >= 1
