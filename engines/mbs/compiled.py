@@ -11,8 +11,11 @@ of ``integrator.recover``. Limits: fixed step, no Python user functions, no velo
 variants of one model in parallel threads (``numba.prange``), ``run_batch`` drives it.
 
 The residual and iteration matrix of a Newton iteration are ``evaluation._evaluate`` (lean residual-only
-iterations unless ``lean=False``), called with run-time bools only, so that numba compiles it once (literal
-``True``/``False`` arguments made it compile one specialisation per combination: three, at 5-10 s each).
+iterations unless ``lean=False``). numba compiles one specialisation of it per combination of literal flags
+(5-10 s each): two, the matrix build ``(True, True)`` and the Newton iteration ``(False, full)`` with a run-time
+``full``, whose signature ``_recover`` shares by passing a run-time False (it had a third of its own). Run-time
+flags everywhere would compile it once (cold compile 37 -> 31 s) but cost 3-5 % per step: the iteration
+specialised on ``build = False`` carries none of the matrix assembly.
 Importing this module imports numba (and ``evaluation``): only
 ``integrator.compiled_module`` does, once it has chosen the compiled path (the numpy path never needs numba).
 """
@@ -62,8 +65,6 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
     sol = np.zeros(N)
     am, af, beta, gamma, h, atol, rtol = coef[0], coef[1], coef[2], coef[3], coef[4], coef[5], coef[6]
     full = coef[7] == 0.0
-    yes = nsteps >= 0  # True and False as run-time bools: literal ones would have numba compile _evaluate
-    no = not yes  # once per combination of its two flags (three times, 5-10 s each)
     first = int(coef[8])
     keep_last = coef[9] != 0.0
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
@@ -94,14 +95,14 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             fresh = False
             if not flags[1] or flags[2]:
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, yes, yes, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, True, work)
                 stats[1] += 1
                 flags[2] = 0
                 ok = bordered_factor(AB, C, D, E, lay, piv, sol)
                 if not ok and lay[0] > 0:
                     set_dense(pos, lay)
                     _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                              f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, yes, yes, work)
+                              f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, True, True, work)
                     ok = bordered_factor(AB, C, D, E, lay, piv, sol)
                 if not ok:
                     flags[1] = 0
@@ -114,7 +115,7 @@ def advance(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx
             finite = True
             for _ in range(NEWTON_MAXITER):
                 _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx,
-                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, no, full, work)
+                          f_ldata, q1, v1, qdd1, lam1, t1, bp, gp, res, mat, False, full, work)
                 for k in range(N):
                     if not np.isfinite(res[k]):
                         finite = False
@@ -241,7 +242,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
     res = np.zeros(N)
     zeros_n = np.zeros(n)
     zeros_m = np.zeros(N - n)
-    no = q.shape[0] < 0  # a run-time False: the signature of _evaluate that advance compiles (see there)
+    no = q.shape[0] < 0  # a run-time False: the signature of advance's residual-only call (module docstring)
     for s in range(q.shape[0]):
         for k in range(n):
             qpad[k] = q[s, k]
@@ -285,7 +286,7 @@ def _recover(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_id
         vpad[n] = 0.0
         # forces at the projected velocities: _evaluate with qdd = lam = 0 leaves res[:n] = -f
         _evaluate(mass, grav, c_type, c_idx, c_row, c_neq, c_par, f_type, f_law, f_idx, f_par, f_lidx, f_ldata,
-                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, mat, no, no, work)
+                  q[s], out_v[s], zeros_n, zeros_m, t[s], 1.0, 0.0, res, mat, False, no, work)
         for k in range(n):
             rhs[k] = -res[k]
         for e in range(c_type.shape[0]):

@@ -9,11 +9,13 @@ neither zeroes nor fills the blocks that only the matrix needs (constraint Hessi
 force Jacobians, the Fourier laws' slopes): the same residual, to the bit, for a fraction of the work.
 ``derivatives=True`` without ``build`` is the full evaluation of before (``simulate(lean_residual=False)``).
 
-Compile time (cold numba cache, ``advance`` + ``_recover`` + ``advance_batch``, 2 loaded cores): 26 s, of which
-``_evaluate`` with its inlined element kernels is compiled once and optimized again by LLVM in each of the three
-callers. Compiling the element kernels as functions of their own instead of inlining them (``register_jitable``
-without ``inline``) cuts that to 18 s but costs 3-5 % per step (8 cylinders, the same run), so they stay inlined;
-run-time loop bounds instead of the constant 6 (no unrolling) made it slower to compile (36 s).
+Compile time (cold numba cache, ``advance`` + ``_recover`` + ``advance_batch``, 2 loaded cores, measured
+alternately; ``bench_mbs_scaling --compile``): 37 s (44 s with the third specialisation that ``_recover`` had,
+``compiled.py``; 17 s the code before issue 19). ``_evaluate`` with its inlined element kernels is optimized
+again by LLVM in each caller. Compiling the element kernels as functions of their own instead of inlining them
+(``register_jitable`` without ``inline``, and run-time flags) cuts it to 18 s but costs 5-8 % per step (4 and 8
+cylinders, V8, the same runs), so they stay inlined; run-time loop bounds instead of the constant 6 (no
+unrolling) made it slower to compile.
 """
 
 from __future__ import annotations
