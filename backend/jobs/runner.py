@@ -261,6 +261,7 @@ class JobRunner:
                 self.spares.append(self._new_spare(warm=not self.running))
             except Exception:
                 log.exception("cannot start a worker process")
+                self._last_busy = now + POLL_S  # try again later, not in a tight loop
 
     def _launch(self, job: JobRecord) -> None:
         task = {"model": job.model, "spec": json.loads(job.spec), "options": json.loads(job.options),

@@ -81,9 +81,8 @@ class Waiters:
 async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waiters | None = None) -> JobRecord:
     """The job (404 if unknown) once it is final or ``wait_s`` has passed, whichever comes first (or once
     ``waiters`` is released)."""
-    job = await run_in_threadpool(_job, store, job_id)
-    if job.final or wait_s <= 0 or (waiters is not None and waiters.released):
-        return job
+    if wait_s <= 0 or (waiters is not None and waiters.released):
+        return await run_in_threadpool(_job, store, job_id)
     loop = asyncio.get_running_loop()
     done = asyncio.Event()
 
@@ -94,7 +93,7 @@ async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waite
     if waiters is not None:
         waiters.add(loop, done)
     try:
-        job = await run_in_threadpool(_job, store, job_id)  # it may have ended before the watch was set
+        job = await run_in_threadpool(_job, store, job_id)  # read after the watch is set: no end is missed
         if not job.final:
             try:
                 await asyncio.wait_for(done.wait(), wait_s)
