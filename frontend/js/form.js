@@ -159,7 +159,12 @@ function listEditor(fs, name, path, target, entries, holderPath = "", caption = 
   add.textContent = `Add ${(fs.title || name).toLowerCase().replace(/s$/, "")}`;
   add.dataset.addTo = path;
   add.dataset.target = target;
-  wrap.append(table, add);
+  const err = document.createElement("span"); // an error of the list as a whole ("needs at least 3 mounts")
+  err.className = "err list-err";
+  err.dataset.listErr = path;
+  err.dataset.target = target;
+  err.setAttribute("aria-live", "polite");
+  wrap.append(table, err, add);
   entries.push({ list: path, fs, table });
   return wrap;
 }
@@ -468,10 +473,16 @@ export function showFieldErrors(errors, target = "spec") {
     const span = document.getElementById(input.getAttribute("aria-describedby"));
     if (span) span.textContent = "";
   }
+  for (const span of document.querySelectorAll(`[data-list-err][data-target='${target}']`)) span.textContent = "";
   const unclaimed = [];
   for (const error of errors) {
     let path = normalisePath(error.path);
     if (target === "options") path = path.replace(/^options\.?/, "");
+    const whole = document.querySelector(`[data-list-err="${CSS.escape(path)}"][data-target='${target}']`);
+    if (whole && !whole.closest("[hidden]")) { // under the table, not in its first cell
+      whole.textContent = whole.textContent ? `${whole.textContent}; ${error.message}` : String(error.message);
+      continue;
+    }
     const inputs = [...document.querySelectorAll(`[data-path][data-target='${target}']`)];
     const input = inputs.find((el) => el.dataset.path === path)
       ?? inputs.find((el) => el.dataset.path.startsWith(`${path}[`) || el.dataset.path.startsWith(`${path}.`))

@@ -438,7 +438,8 @@ async function main() {
   $("#setup .derived").after($("#group-solver"));
   $("#group-gas").append($("#gas-extra").content.cloneNode(true));
   bindCylinderInputs($("#cylinders"), state, changed);
-  runs = new Runs($("#run-list"), { onChange: redraw, onProgress });
+  runs = new Runs($("#run-list"), { onChange: redraw, onProgress,
+    defaults: (model) => state.models.find((m) => m.name === model)?.options ?? {} });
   runs.render();
   $("#cancel").addEventListener("click", () => runs.cancelAll());
   $("#section-select").addEventListener("change", redraw);

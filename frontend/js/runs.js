@@ -9,10 +9,15 @@ const POLL_MS = 250; // Longest interval between status polls of a running job .
 const FIRST_POLL_MS = 20; // ... the first comes this soon and the interval doubles: a quick job shows at once.
 const DONE = new Set(["succeeded", "failed", "cancelled"]);
 
-/** The full tag of a run: "J_F=1 kg m² · 4000 rpm". */
-export function runTag(spec) {
+/**
+ * The full tag of a run: "J_F=1 kg m² · 4000 rpm"; a model that runs over a speed range (its options
+ * speed_from_rpm and speed_to_rpm, the server's defaults under what the user set) shows the range instead.
+ */
+export function runTag(spec, options = {}) {
   const jf = spec.flywheel?.inertia_kgm2;
-  return `J_F=${fmt(jf ?? 0)} kg m² · ${fmt(spec.speed_rpm)} rpm`;
+  const range = Number.isFinite(options.speed_from_rpm) && Number.isFinite(options.speed_to_rpm)
+    ? `${fmt(options.speed_from_rpm)}–${fmt(options.speed_to_rpm)} rpm` : `${fmt(spec.speed_rpm)} rpm`;
+  return `J_F=${fmt(jf ?? 0)} kg m² · ${range}`;
 }
 
 /** The options the user set for a run, short: "parametric=on, harmonics=80" ("" when none). */
@@ -53,7 +58,8 @@ export function legendTags(runs) {
 }
 
 export class Runs {
-  constructor(listEl, { onChange, onProgress }) {
+  constructor(listEl, { onChange, onProgress, defaults = () => ({}) }) {
+    this.defaults = defaults; // model -> the server's option defaults (GET /api/models)
     this.listEl = listEl;
     this.runs = [];
     this.counter = 0;
@@ -80,7 +86,7 @@ export class Runs {
   /** Submit `model` on a copy of `spec`; resolves when the job is finished. */
   async start(model, spec, options) {
     const opts = optionsTag(options);
-    const tag = runTag(spec) + (opts ? ` · [${opts}]` : "");
+    const tag = runTag(spec, { ...this.defaults(model), ...options }) + (opts ? ` · [${opts}]` : "");
     const base = `${MODEL_STYLE[model]?.label ?? model} · ${tag}`;
     const same = this.runs.filter((r) => r.baseName === base).length;
     const run = {
@@ -164,7 +170,7 @@ export class Runs {
     const row = this.listEl.querySelector(`[data-run="${run.key}"]`);
     if (!row) return this.render();
     row.querySelector(".status").textContent = statusText(run);
-    row.querySelector(".status").title = statusText(run);
+    row.querySelector(".status").title = statusText(run, true);
     row.dataset.status = run.status;
   }
 
@@ -192,7 +198,7 @@ export class Runs {
           <button type="button" class="icon" data-act="remove" aria-label="Remove ${escapeHtml(run.name)}" title="Remove run">×</button>
         </span>`;
       li.querySelector(".status").textContent = statusText(run);
-      li.querySelector(".status").title = statusText(run);
+      li.querySelector(".status").title = statusText(run, true);
       const warnings = run.result?.warnings ?? [];
       if (warnings.length) { // every warning of the result, in full, on its own line under the run
         const list = document.createElement("ul");
@@ -227,10 +233,14 @@ export class Runs {
   }
 }
 
-function statusText(run) {
+// A job id in a message (36 characters: "reused the stored result of job 1d1271ff-db17-...") shortened to its first 8.
+const JOB_ID = /\b([0-9a-f]{8})-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\b/g;
+
+function statusText(run, full = false) {
   const pct = run.status === "running" ? ` ${Math.round(100 * (run.progress ?? 0))} %` : "";
   const msg = run.status === "failed" || run.status === "cancelled" || (run.result && run.message) ? ` — ${run.message}` : "";
-  return `${run.status}${pct}${msg}`;
+  const text = `${run.status}${pct}${msg}`;
+  return full ? text : text.replace(JOB_ID, "$1…");
 }
 
 const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => `&#${c.charCodeAt(0)};`);

@@ -26,7 +26,12 @@ def test_mounts_are_drawn_and_their_reactions_shown_as_the_api_gives_them(page):
         for field, value in (("name", name), ("axial_position_m", axial), ("lateral_position_m", lateral),
                              ("vertical_position_m", vertical)):
             page.locator(f'[data-path="mounts[{k}].{field}"]').fill(str(value))
+        if k == 0:  # one mount: the list's error under its table, not in the first cell of its first row
+            page.wait_for_selector("#validation-status[data-state=invalid]")
+            assert "at least 3 mounts" in page.locator('[data-list-err="mounts"]').inner_text()
+            assert page.locator('[data-path="mounts[0].name"]').get_attribute("aria-invalid") is None
     page.wait_for_selector("#validation-status[data-state=valid]")
+    assert page.locator('[data-list-err="mounts"]').inner_text() == ""
     assert drawing.locator("g.mount-front").count() == 3 and drawing.locator("g.mount-side").count() == 3
     assert "1 front left" in drawing.locator(".mount-key").inner_text()
 
