@@ -13,13 +13,16 @@ function polarTraces(xs, ys, label) {
       type: "scatterpolar", mode: "lines", name: `${label} ${i + 1}`,
       r: x.map((v, j) => Math.hypot(v, y[j])),
       theta: x.map((v, j) => (Math.atan2(v, y[j]) * 180) / Math.PI),
+      hovertemplate: `%{r:.4g} N towards %{theta:.0f}° (0° up, clockwise)<extra>${label} ${i + 1}</extra>`,
     };
   });
 }
 
 const POLAR_LAYOUT = {
   margin: { l: 30, r: 30, t: 20, b: 20 }, uirevision: UIREVISION, showlegend: true,
-  polar: { angularaxis: { rotation: 90, direction: "clockwise" } },
+  // The radial ticks along 45° (between the crank's top and side, where they cross fewest curves), small.
+  polar: { angularaxis: { rotation: 90, direction: "clockwise", tickfont: { size: 9 } },
+    radialaxis: { angle: 45, tickangle: 45, tickfont: { size: 9 }, ticksuffix: " N", exponentformat: "SI" } },
 };
 
 /** Polar plots of the loads of `run` (its result's series); nothing when the run has none. */

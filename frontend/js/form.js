@@ -6,7 +6,7 @@
 import { fmtInput } from "./units.js";
 import { getPath, setPath, deletePath, normalisePath } from "./paths.js";
 import {
-  acceptsAuto, applies, defaultObject, defaultOf, descriptionSchema, isNullable, kindOf, labelOf,
+  acceptsAuto, applies, defaultObject, defaultOf, descriptionSchema, fieldAt, isNullable, kindOf, labelOf,
   objectFields, rangeText, resolve, unitOf, valueBranch,
 } from "./schema.js";
 
@@ -460,6 +460,25 @@ export function buildOptions(root, models, hooks) {
   };
 }
 
+/** "[0.001, 10] kg m²": the range of a numeric field in the unit its input shows (the API's text is in SI). */
+function inputRange(fs) {
+  const v = valueBranch(fs);
+  if (!v || (v.type !== "number" && v.type !== "integer")) return "";
+  const unit = unitOf(fs);
+  const lo = v.minimum ?? v.exclusiveMinimum, hi = v.maximum ?? v.exclusiveMaximum;
+  const end = (x, inf) => (x === undefined ? inf : fmtInput(unit.fromSI(x)));
+  return `${v.minimum !== undefined ? "[" : "("}${end(lo, "-inf")}, ${end(hi, "inf")}${v.maximum !== undefined ? "]" : ")"} ${unit.label}`;
+}
+
+/** The API's "Field required" says neither what nor how much: name the range the input takes. */
+function messageFor(error, input) {
+  const text = String(error.message);
+  if (!/^field required$/i.test(text) || input.dataset.target !== "spec") return text;
+  const fs = fieldAt(input.dataset.path);
+  const range = fs ? inputRange(fs) : "";
+  return range ? `required: a value in ${range}` : "required";
+}
+
 /**
  * Show field errors `[{path, message}]` next to the input whose data-path is that path (or the closest
  * one: an input whose path starts with it, or the longest input path it starts with). Options errors
@@ -493,7 +512,8 @@ export function showFieldErrors(errors, target = "spec") {
     }
     input.setAttribute("aria-invalid", "true");
     const span = document.getElementById(input.getAttribute("aria-describedby"));
-    if (span) span.textContent = span.textContent ? `${span.textContent}; ${error.message}` : String(error.message);
+    const message = input.dataset.path === path ? messageFor(error, input) : String(error.message);
+    if (span) span.textContent = span.textContent ? `${span.textContent}; ${message}` : message;
   }
   return unclaimed;
 }

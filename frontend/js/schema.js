@@ -54,11 +54,18 @@ export function objectFields(obj, root = description) {
   return Object.entries(target?.properties ?? {});
 }
 
-/** The field schema at a description path ("geometry.bore_m", "cylinders[0].tdc_deg"). */
+/** The object or array a field holds, through `$ref` and a nullable `anyOf` (e.g. flywheel.dual_mass). */
+function container(fs, root) {
+  const node = resolve(fs, root);
+  const branch = node?.anyOf?.find((b) => b.$ref || b.type === "object" || b.type === "array");
+  return branch ? resolve(branch, root) : node;
+}
+
+/** The field schema at a description path ("geometry.bore_m", "cylinders[0].tdc_deg", "flywheel.dual_mass.x"). */
 export function fieldAt(path, root = description) {
   let node = root;
   for (const key of path.replace(/\[\d+\]/g, ".[]").split(".").filter(Boolean)) {
-    node = resolve(node, root);
+    node = container(node, root);
     if (key === "[]") node = node?.type === "array" ? node.items : node;
     else node = node?.properties?.[key];
     if (!node) return undefined;

@@ -123,3 +123,21 @@ def test_damper_design_draws_its_envelopes_and_its_damping_applies_to_the_damper
     page.locator('#proposals-body li[data-model="damper-design"]').get_by_role("button", name="Apply to set-up").click()
     damping = page.locator('[data-path="dampers[0].damping_nms_per_rad"]')
     assert float(damping.input_value()) == pytest.approx(result["scalars"]["damping_nms_per_rad"], rel=1e-9)
+
+
+def test_a_required_field_says_which_values_it_takes(page):
+    """The API's 'Field required' names no range; the page adds the field's range from the schema, in the unit
+    its input shows (here the secondary inertia of a dual-mass flywheel switched on)."""
+    start_page(page, "thesis-4cyl-gas")
+    page.locator('[data-toggle="flywheel.dual_mass"]').check()
+    page.wait_for_selector("#validation-status[data-state=invalid]")
+    field = page.locator('[data-path="flywheel.dual_mass.secondary_inertia_kgm2"]')
+    assert field.get_attribute("aria-invalid") == "true"
+    bounds = page.request.get("/api/schema").json()["$defs"]["DualMass"]["properties"]["secondary_inertia_kgm2"]
+    low = bounds.get("minimum", bounds.get("exclusiveMinimum"))
+    expected = f"{'[' if 'minimum' in bounds else '('}{low:.12g}, {bounds['maximum']:.12g}] kg m²"
+    message = page.locator(f"#{field.get_attribute('aria-describedby')}")
+    assert message.inner_text() == f"required: a value in {expected}"
+    # the drawing shows the secondary and its arc spring at once
+    assert page.locator("#chain-drawing .chain-disk.secondary").count() == 1
+    assert page.locator("#chain-drawing .chain-spring.dmf").count() == 1
