@@ -11,8 +11,12 @@ from the rigid-shaft start, compiled path, default Newton tolerance:
 Columns, all measured in the same run, interleaved (each repeat runs every engine: old, dense, banded),
 best of REPEATS, in two clocks: the process's CPU time (what a run costs, without the slices the other jobs on the
 2 shared cores take from it) and wall-clock time. Neither filters out co-runners that share the caches and the
-memory bandwidth: for a minute of such load both clocks gave 16 cylinders 489 instead of 84 us per step (the old
-code 320 instead of 210), so a run that looks off is to be repeated; the load after each repeat is printed.
+memory bandwidth, so a run that looks off is to be repeated; the load after each repeat is printed. The old
+code runs with BLAS on one thread: its consistent start factorized the N x N matrix by dense LAPACK, which from
+about N = 150 on (16 cylinders, V16) starts OpenBLAS threads that spin for ~0.1 s beside the integration (0.09 s
+of CPU per run at 16 cylinders, measured per thread; on loaded cores wall time too: up to 489 instead of 84 us per
+step). Today's start factorizes in the band layout (``generalized_alpha.augmented_solve``), which does not; so
+the old column is its single-thread cost, not inflated by that.
 
 - ``old``: the code when issue 19 was filed (``BASELINE_COMMIT``, the parent of its first commit: dense LU,
   every Newton iteration evaluating the derivative blocks), unpacked with ``git archive`` into a directory of
@@ -58,6 +62,7 @@ LAYOUTS = ("dense", "banded")
 BASELINE_COMMIT = "84c8de6^"  # issue 19's first commit is 84c8de6: its parent is the code the issue measured
 REPO = Path(__file__).resolve().parent.parent
 WORKER_FLAG = "--baseline-worker"
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")  # one BLAS thread for the old code
 
 
 def inline_engine(n):
@@ -138,6 +143,8 @@ class Baseline:
         pickle.dump(cases, self.file)
         self.file.close()
         env = dict(os.environ, PYTHONPATH=str(tree), CRANKSIM_NUMBA="1")
+        for name in BLAS_THREADS:  # the old code's dense LU of the start would leave OpenBLAS threads spinning
+            env.setdefault(name, "1")
         self.proc = subprocess.Popen([sys.executable, str(Path(__file__).resolve()), WORKER_FLAG, self.file.name],
                                      cwd=str(tree), env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         self.ready = self._reply()

@@ -13,6 +13,7 @@ from numpy.testing import assert_allclose
 from engines.description.cranktrain import Crankshaft, Cylinder
 from engines.mbs import GROUND, MultibodySystem, RevoluteJoint, RigidBody, RotationalSpringDamper, banded, simulate
 from engines.mbs.batch import simulate_batch
+from engines.mbs.generalized_alpha import consistent_initial_state, starting_acceleration
 from engines.mbs.structure import Factorization, Layout, SingularSystemError, band_trips, dense_cost, layout_cost
 from engines.presets import preset
 
@@ -207,3 +208,16 @@ def test_inline_cranktrains_get_the_band_small_systems_the_dense_lu():
     assert build_model(spec, spec.omega_rad_s, MbsOptions()).system.assemble().layout.kind == "dense"
     for system in (slider_crank(100.0), pendulum(0.3), four_bar(), _rotor_web(), _rotor_web(30)):
         assert system.assemble().layout.kind == "dense", system.assemble().layout.note
+
+
+def test_consistent_start_in_the_band_layout_equals_dense():
+    """The start (projection, index-1 accelerations, the starting acceleration) factorizes in the assembly's
+    layout: the band gives the dense LU's numbers to rounding."""
+    system, h = _cranktrain()
+    dense, band = (system.assemble(structure=s) for s in ("dense", "banded"))
+    starts = [consistent_initial_state(asm, 0.0) for asm in (dense, band)]
+    for x, y in zip(*starts, strict=True):
+        assert_allclose(y, x, rtol=0, atol=1e-12 * np.abs(x).max())
+    a0 = [starting_acceleration(asm, 0.0, *start[:3], 0.3 * h)
+          for asm, start in zip((dense, band), starts, strict=True)]
+    assert_allclose(a0[1], a0[0], rtol=0, atol=1e-12 * np.abs(a0[0]).max())
