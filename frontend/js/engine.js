@@ -147,6 +147,7 @@ function sideView(spec, cranks) {
     svg.append(el("text", { x: xj, y: SIDE_H - 3, "text-anchor": "middle", "font-size": 9 },
       c.cylinders.map((k) => k + 1).join("+")));
   });
+  svg.append(el("text", { x: 2, y: 9, "font-size": 8, fill: "#666", class: "side-end" }, "◀ flywheel end")); // cylinder 1's side
   if (same) {
     svg.append(el("text", { x: width - 4, y: 9, "text-anchor": "end", "font-size": 8, fill: "#a05a00", class: "side-note" },
       "one axial position given: throws drawn side by side"));

@@ -14,7 +14,7 @@ import { drawEngine } from "./engine.js";
 import { drawChain } from "./chain.js";
 import { drawBearingPlots, renderOrderTable } from "./balance.js";
 import { drawMounts } from "./mounts.js";
-import { renderSectionTable } from "./sections.js";
+import { renderModeTable, renderSectionTable } from "./sections.js";
 import { renderProposals } from "./proposals.js";
 
 const DEFAULT_PRESET = "thesis-2cyl-gas"; // Loaded when neither the URL nor storage holds a set-up.
@@ -301,6 +301,7 @@ function redraw() {
   renderOrderTable($("#orders-body"), [...visible].reverse().find((r) => ["balance", "kinetostatic"].includes(r.model)));
   drawMounts(visible, $("#mounts-body"), $("#plot-mounts"), cycleDeg(), state.spec);
   renderSectionTable($("#sections-body"), visible);
+  renderModeTable($("#modes-body"), visible);
   renderProposals($("#proposals-body"), visible, state.models, applyProposal);
   const compare = [...visible].reverse().find((r) => r.model === "compare");
   renderDifferences($("#diff-body"), compare ? differenceRows(compare.result) : [], compare ? compare.name : "");

@@ -169,6 +169,8 @@ export function angleTraces(runs, section, { difference = false, cycleDeg = 720 
 }
 
 const DESIGN_COLOURS = { "without damper": "#7f7f7f", "damper as given": "#1f77b4", "damper tuned": "#d62728" }; // damper-design envelopes
+// A legend right of the plot area, one entry a line: full-width cards with many modes keep their plot area.
+const SIDE_LEGEND = { orientation: "v", x: 1.01, xanchor: "left", y: 1, yanchor: "top", font: { size: 10 }, tracegroupgap: 0 };
 const LABELLED_CRITICAL = 6; // Critical speeds marked in the sweep plot (the strongest orders).
 const CRITICAL_SPACING = 0.08; // Smallest distance between two marked critical speeds, fraction of the range.
 
@@ -224,7 +226,7 @@ function sweepFigure(runs, section) {
   const def = OTHER_PLOTS[0];
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Speed sweep to see the response against speed");
   // The legend right of the plot area, never over it (the order labels of the critical speeds sit on top).
-  layout.legend = { orientation: "v", x: 1.01, xanchor: "left", y: 1, yanchor: "top", font: { size: 10 }, tracegroupgap: 0 };
+  layout.legend = { ...SIDE_LEGEND };
   layout.shapes = shapes;
   layout.annotations.push(...annotations);
   if (annotations.length) {
@@ -267,6 +269,7 @@ function campbellFigure(runs, options) {
   }
   const def = OTHER_PLOTS[1];
   const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Frequency or Speed sweep for natural frequencies");
+  layout.legend = { ...SIDE_LEGEND };
   layout.xaxis.range = range;
   if (fmax) layout.yaxis.range = [0, fmax];
   return [traces, layout];
@@ -284,7 +287,9 @@ function modesFigure(runs) {
     });
   }
   const def = OTHER_PLOTS[2];
-  return [traces, baseLayout(def.x, def.y, traces.length ? "" : "Run Frequency to see the mode shapes")];
+  const layout = baseLayout(def.x, def.y, traces.length ? "" : "Run Frequency to see the mode shapes");
+  layout.legend = { ...SIDE_LEGEND };
+  return [traces, layout];
 }
 
 function pistonFigure(runs, cycleDeg) {

@@ -2,7 +2,7 @@
 // the mean, the amplitude ((max - min) / 2) and the largest |M| per section, computed from the curves the plots
 // draw, and the twist amplitude and dominant order where the result gives them (the frequency model).
 
-import { splitResult } from "./results.js";
+import { modeShapes, naturalFrequencies, splitResult } from "./results.js";
 import { MODEL_STYLE, sectionLabel } from "./plots.js";
 import { fmt } from "./units.js";
 import { showHint } from "./tables.js";
@@ -75,5 +75,43 @@ export function renderSectionTable(container, runs) {
       }
     });
   }
+  container.replaceChildren(table);
+}
+
+/**
+ * The modes of the latest shown run that has them (frequency, sweep, compare): natural and damped frequency,
+ * damping ratio, and the element that moves most in each mode (where a damper or a softer part acts best).
+ */
+export function renderModeTable(container, runs) {
+  if (!container) return;
+  const found = runs.flatMap((run) => splitResult(run.result).map((part) => ({ run, part })))
+    .filter(({ part }) => naturalFrequencies(part).length).at(-1);
+  if (!found) {
+    container.replaceChildren();
+    return;
+  }
+  const { run, part } = found;
+  const sc = part.scalars;
+  const f = naturalFrequencies(part), shapes = modeShapes(part);
+  const names = Array.isArray(sc.element_names) ? sc.element_names : Array.isArray(sc.dof_names) ? sc.dof_names : [];
+  const table = document.createElement("table");
+  table.className = "orders-table modes-table";
+  table.createCaption().textContent = `${MODEL_STYLE[part.model]?.label ?? part.model} · ${run.tag}`;
+  const head = table.createTHead().insertRow();
+  for (const h of ["mode", "natural frequency [Hz]", "damped [Hz]", "damping ratio [%]", "moves most"]) {
+    head.append(Object.assign(document.createElement("th"), { textContent: h, scope: "col" }));
+  }
+  const body = table.createTBody();
+  f.forEach((hz, j) => {
+    const row = body.insertRow();
+    row.dataset.mode = String(j + 1);
+    const shape = shapes[j] ?? [];
+    const k = shape.reduce((best, v, i) => (Math.abs(v) > Math.abs(shape[best] ?? 0) ? i : best), 0);
+    const zeta = sc.damping_ratios?.[j];
+    for (const [text, cls] of [[String(j + 1), ""], [fmt(hz), "num"], [fmt(sc.damped_frequencies_hz?.[j]), "num"],
+      [Number.isFinite(zeta) ? fmt(100 * zeta, 3) : "–", "num"], [shape.length ? names[k] ?? `inertia ${k + 1}` : "–", ""]]) {
+      Object.assign(row.insertCell(), { textContent: text, className: cls });
+    }
+  });
   container.replaceChildren(table);
 }

@@ -84,6 +84,12 @@ def test_sections_are_named_as_the_result_names_them_and_tabled(page):
         cells = rows.nth(k).locator("td").all_inner_texts()
         assert rows.nth(k).locator("th").inner_text() == f"section {k + 1} ({names[k]})"
         assert float(cells[0]) == pytest.approx(result["scalars"]["section_moment_mean_nm"][k], rel=2e-3, abs=0.05)
+    # the modes, one row each, with the frequencies and damping ratios of the result
+    modes = page.locator("#modes-body tbody tr")
+    assert modes.count() == len(result["scalars"]["natural_frequencies_hz"])
+    first = modes.nth(0).locator("td").all_inner_texts()
+    assert float(first[1]) == pytest.approx(result["scalars"]["natural_frequencies_hz"][0], rel=1e-3)
+    assert float(first[3]) == pytest.approx(100 * result["scalars"]["damping_ratios"][0], rel=1e-2)
     # the run's warning (the dual-mass flywheel linearised) is shown with it
     assert "linearised" in page.locator("#run-list .run-warnings").inner_text()
     page.select_option("#section-select", str(names.index("load-flywheel secondary") + 1))
