@@ -5,7 +5,8 @@ A server that is stopping answers waiting requests at once (:class:`Waiters`), s
 
 import asyncio
 import json
-from typing import Annotated, Literal
+from collections.abc import Callable
+from typing import Annotated, Literal, TypeVar
 
 from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import HTMLResponse
@@ -22,6 +23,7 @@ from backend.schemas.jobs import JobCreate, JobCreated, JobPublic, JobsPublic, R
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 MAX_OFFSET = 2**62  # Larger offsets than SQLite's integers hold are refused.
+T = TypeVar("T")
 MAX_WAIT_S = 30.0  # Longest wait a status or result request may ask for.
 WaitQuery = Annotated[float, Query(ge=0, le=MAX_WAIT_S, description="seconds to wait for the job to be final"
                                                                     " (succeeded, failed or cancelled); 0: answer now")]
@@ -78,11 +80,17 @@ class Waiters:
                 pass
 
 
-async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waiters | None = None) -> JobRecord:
+async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waiters | None = None,
+                     read: Callable[[JobStore, JobRecord], T] | None = None) -> tuple[JobRecord, T | None]:
     """The job (404 if unknown) once it is final or ``wait_s`` has passed, whichever comes first (or once
-    ``waiters`` is released)."""
+    ``waiters`` is released), and ``read(store, job)`` of it, in the same thread hop as the job's last read."""
+
+    def last_read():
+        job = _job(store, job_id)
+        return job, (read(store, job) if read is not None else None)
+
     if wait_s <= 0 or (waiters is not None and waiters.released):
-        return await run_in_threadpool(_job, store, job_id)
+        return await run_in_threadpool(last_read)
     loop = asyncio.get_running_loop()
     done = asyncio.Event()
 
@@ -94,23 +102,23 @@ async def _final_job(store: JobStore, job_id: str, wait_s: float, waiters: Waite
         waiters.add(loop, done)
     try:
         job = await run_in_threadpool(_job, store, job_id)  # read after the watch is set: no end is missed
-        if not job.final:
-            try:
-                await asyncio.wait_for(done.wait(), wait_s)
-            except TimeoutError:
-                pass
-            job = await run_in_threadpool(_job, store, job_id)
+        if job.final:
+            return job, (await run_in_threadpool(read, store, job) if read is not None else None)
+        try:
+            await asyncio.wait_for(done.wait(), wait_s)
+        except TimeoutError:
+            pass
+        return await run_in_threadpool(last_read)
     finally:
         store.unwatch(job_id, notify)
         if waiters is not None:
             waiters.discard(loop, done)
-    return job
 
 
 @router.get("/{job_id}", response_model=JobPublic, responses=responses(404, 422))
 async def get_job(job_id: str, store: StoreDep, request: Request, wait: WaitQuery = 0.0):
     """Status, progress, message, times of one job; with ``wait``, as soon as it is final (or after ``wait`` s)."""
-    return public(await _final_job(store, job_id, wait, _waiters(request)))
+    return public((await _final_job(store, job_id, wait, _waiters(request)))[0])
 
 
 def _waiters(request: Request) -> Waiters | None:
@@ -133,8 +141,7 @@ async def get_result(job_id: str, store: StoreDep, request: Request,
                      format: Literal["json", "csv"] = "json", wait: WaitQuery = 0.0):  # noqa: A002
     """The result JSON (the CLI's contract, sent as stored), or its series as CSV; 409 while there is no result.
     With ``wait``, the request waits up to ``wait`` s for the job to be final first."""
-    job = await _final_job(store, job_id, wait, _waiters(request))
-    text = await run_in_threadpool(_result_text, store, job)
+    job, text = await _final_job(store, job_id, wait, _waiters(request), read=_result_text)
     if format == "csv":
         csv = await run_in_threadpool(lambda: result_csv(json.loads(text)))
         return Response(csv, media_type="text/csv",
