@@ -316,7 +316,7 @@ def test_model_failure_is_a_failed_job_not_an_api_error(client, spec):
 def test_root_serves_the_installed_design_page(client):
     r = client.get("/")
     assert r.status_code == 200 and 'id="plot-torque"' in r.text
-    script = re.search(r'<script src="(vendor/plotly-[\d.]+\.min\.js)"', r.text)
+    script = re.search(r'(?:src|href)="(vendor/plotly-[\d.]+\.min\.js)"', r.text)  # a script, or preloaded
     assert script and client.get(f"/{script.group(1)}").status_code == 200
     assert client.get("/js/palette.json").headers["content-type"].startswith("application/json")
 

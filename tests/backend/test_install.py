@@ -22,7 +22,7 @@ import pytest
 from tests.backend.server import Server
 
 ROOT = Path(__file__).resolve().parents[2]
-PLOTLY_SCRIPT = re.compile(r'<script src="(vendor/plotly-[\d.]+\.min\.js)"')  # The page's Plotly tag.
+PLOTLY_SCRIPT = re.compile(r'(?:src|href)="(vendor/plotly-[\d.]+\.min\.js)"')  # Plotly: a script, or preloaded.
 JOB_S = 60.0  # Longest wait for the kinetostatic job.
 
 
