@@ -14,6 +14,7 @@ import { drawEngine } from "./engine.js";
 import { drawChain } from "./chain.js";
 import { drawBearingPlots, renderOrderTable } from "./balance.js";
 import { drawMounts } from "./mounts.js";
+import { normalisePath } from "./paths.js";
 import { renderModeTable, renderSectionTable } from "./sections.js";
 import { renderProposals } from "./proposals.js";
 
@@ -334,6 +335,7 @@ function optionsFor(model) {
 async function startRun(model) {
   const label = MODEL_STYLE[model]?.label ?? model;
   clearTimeout(validateTimer);
+  clearTimeout(optionsTimer); // checked now: a pending check must not clear what the submit says later
   await runValidate();
   const optionErrors = await validateOptions(model);
   if (!state.valid || optionErrors.length) {
@@ -440,7 +442,13 @@ async function main() {
   $("#group-gas").append($("#gas-extra").content.cloneNode(true));
   bindCylinderInputs($("#cylinders"), state, changed);
   runs = new Runs($("#run-list"), { onChange: redraw, onProgress,
-    defaults: (model) => state.models.find((m) => m.name === model)?.options ?? {} });
+    defaults: (model) => state.models.find((m) => m.name === model)?.options ?? {},
+    onRejected: (model, fields) => { // the options the server refused, marked at their fields
+      const options = fields.filter((f) => /^options(\.|$)/.test(normalisePath(f.path)));
+      if (!options.length) return;
+      optionsForm.show(model);
+      showFieldErrors(options, "options");
+    } });
   runs.render();
   $("#cancel").addEventListener("click", () => runs.cancelAll());
   $("#section-select").addEventListener("change", redraw);

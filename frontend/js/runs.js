@@ -58,7 +58,8 @@ export function legendTags(runs) {
 }
 
 export class Runs {
-  constructor(listEl, { onChange, onProgress, defaults = () => ({}) }) {
+  constructor(listEl, { onChange, onProgress, defaults = () => ({}), onRejected = () => {} }) {
+    this.onRejected = onRejected; // (model, fields): a 422 at submit, e.g. options too costly together
     this.defaults = defaults; // model -> the server's option defaults (GET /api/models)
     this.listEl = listEl;
     this.runs = [];
@@ -106,6 +107,7 @@ export class Runs {
       run.status = "failed";
       const why = err.fields?.length ? err.fields.map((f) => `${f.path}: ${f.message}`).join("; ") : err.message;
       run.message = err.status === 422 ? `rejected: ${why}` : why;
+      if (err.status === 422 && err.fields?.length) this.onRejected(model, err.fields);
       this.render();
       this.onProgress(run); // the progress label and Cancel leave "submitting"
     }

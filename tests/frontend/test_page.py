@@ -268,6 +268,9 @@ def test_progress_label_resets_after_a_rejected_submit(page):
     label = page.locator("#progress-label").inner_text()
     assert "submitting" not in label and "failed" in label and "steps_per_rev" in label
     assert page.locator("#cancel").is_disabled()
+    steps = page.get_by_label("Steps per revolution")  # the refused option is marked at its field too
+    assert steps.get_attribute("aria-invalid") == "true"
+    assert "CRANKSIM_MAX_STEPS" in page.locator(f"#{steps.get_attribute('aria-describedby')}").inner_text()
 
 
 def test_out_of_range_values_are_marked_and_nothing_is_submitted(page):
