@@ -14,8 +14,8 @@ The residual and iteration matrix of a Newton iteration are ``evaluation._evalua
 iterations unless ``lean=False``). numba compiles one specialisation of it per combination of literal flags
 (5-10 s each): two, the matrix build ``(True, True)`` and the Newton iteration ``(False, full)`` with a run-time
 ``full``, whose signature ``_recover`` shares by passing a run-time False (it had a third of its own). Run-time
-flags everywhere would compile it once (cold compile 37 -> 31 s) but cost 3-5 % per step: the iteration
-specialised on ``build = False`` carries none of the matrix assembly.
+flags everywhere would compile it once but cost 3-5 % per step (4 and 8 cylinders, V8, alternating runs): the
+iteration specialised on ``build = False`` carries none of the matrix assembly.
 Importing this module imports numba (and ``evaluation``): only
 ``integrator.compiled_module`` does, once it has chosen the compiled path (the numpy path never needs numba).
 """

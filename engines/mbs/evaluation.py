@@ -9,13 +9,14 @@ neither zeroes nor fills the blocks that only the matrix needs (constraint Hessi
 force Jacobians, the Fourier laws' slopes): the same residual, to the bit, for a fraction of the work.
 ``derivatives=True`` without ``build`` is the full evaluation of before (``simulate(lean_residual=False)``).
 
-Compile time (cold numba cache, ``advance`` + ``_recover`` + ``advance_batch``, 2 loaded cores, measured
-alternately; ``bench_mbs_scaling --compile``): 37 s (44 s with the third specialisation that ``_recover`` had,
-``compiled.py``; 17 s the code before issue 19). ``_evaluate`` with its inlined element kernels is optimized
-again by LLVM in each caller. Compiling the element kernels as functions of their own instead of inlining them
-(``register_jitable`` without ``inline``, and run-time flags) cuts it to 18 s but costs 5-8 % per step (4 and 8
-cylinders, V8, the same runs), so they stay inlined; run-time loop bounds instead of the constant 6 (no
-unrolling) made it slower to compile.
+Compile time (cold numba cache; ``bench_mbs_scaling --compile``, alternating with the code before issue 19, 2
+loaded cores): 24.6 s for the first run with consistent reactions (``advance``, ``_recover``, ``_reactions``) +
+7.4 s for the first batch, against 8.2 + 4.3 s before. By numba's compile events: ``_evaluate`` with its inlined
+element kernels 9 s and its second specialisation 6 s (``compiled.py``), ``_recover`` 13 s and ``advance_batch``
+15 s, mostly LLVM optimizing the linked ``_evaluate`` again. Compiling the element kernels as functions of their
+own (``register_jitable`` without ``inline``, and run-time flags) cuts the whole to 18 s but costs 5-8 % per
+step (4 and 8 cylinders, V8, the same runs), so they stay inlined; run-time loop bounds instead of the constant 6
+(no unrolling) made it slower to compile.
 """
 
 from __future__ import annotations
