@@ -278,7 +278,7 @@ function updateSectionSelects() {
   const text = (k) => (named ? sectionLabel(named, k) : `section ${k + 1} (crank ${k + 1}–crank ${k + 2})`);
   for (const sel of [$("#section-select"), $("#sweep-section-select")]) {
     const keep = sel.value;
-    sel.replaceChildren(new Option("all", "all"), ...Array.from({ length: n }, (_, k) => new Option(text(k), String(k + 1))));
+    sel.replaceChildren(new Option("all sections", "all"), ...Array.from({ length: n }, (_, k) => new Option(text(k), String(k + 1))));
     sel.value = [...sel.options].some((o) => o.value === keep) ? keep : "all";
   }
 }

@@ -77,7 +77,7 @@ def test_sections_are_named_as_the_result_names_them_and_tabled(page):
     names = result["scalars"]["section_names"]
     assert "load-flywheel secondary" in names  # the driveline's sections, not only the crank's
     options = page.locator("#section-select option").all_inner_texts()
-    assert options == ["all", *(f"section {k + 1} ({n})" for k, n in enumerate(names))]
+    assert options == ["all sections", *(f"section {k + 1} ({n})" for k, n in enumerate(names))]
     rows = page.locator("#sections-body tbody tr")
     assert rows.count() == len(names)
     for k in range(len(names)):
