@@ -393,7 +393,8 @@ def report(clock, runs, assemblies, best, res, old):
             equal = old[k]["stats"] == [s.steps, s.newton_iterations, s.factorizations]
             same = f"{'same' if equal else 'DIFFERENT'} iterations, final q to {dq:.1e}"
         ratio = f"{cost['old'] / cost['auto']:5.2f}x" if old[k] is not None else "    -"
-        print(f"{label:>6} {band.size:4d} {cost['old']:7.1f} {cost['dense']:7.1f} {cost['banded']:7.1f}"
+        old_text = f"{cost['old']:7.1f}" if old[k] is not None else "      -"
+        print(f"{label:>6} {band.size:4d} {old_text} {cost['dense']:7.1f} {cost['banded']:7.1f}"
               f" {cost['auto']:7.1f}  {ratio} {auto:6s} {band.nb} ({band.kl}, {band.ku}) + {band.k}; {same}")
     large = [n for n in INLINE if n >= 4]
     for name in ("old", "auto") if old[0] is not None else ("auto",):
