@@ -19,8 +19,9 @@ collects it from the assembly tables, ``choose_layout`` orders the unknowns and 
 Which systems get which (the bench's engines, thesis geometry, and the presets, as measured in
 ``bench/bench_mbs_scaling.py``): cranktrains from 4 cylinders on, inline or V with shared pins, and the
 layout presets but the V-twin and the inline three, get the bordered band (thesis-4cyl-gas: N = 50, band
-39 of bandwidth 10 + 10, border 11, the engine block and its neighbours; 16 cylinders: N = 182, band 176,
-border 6), as do shafts of many disks and long linkages; small systems (slider-crank, four-bar, pendulum,
+39 of bandwidth 10 + 10, border 11: the engine block, one crank and the multipliers they leave; 16 cylinders:
+N = 182, band 176, border 6), as do the drivetrain presets (free-end disks, dampers, dual-mass flywheel, driveline:
+mendes-2008-i6-diesel N = 87, band 66 + border 21); small systems (slider-crank, four-bar, pendulum,
 cranktrains of 1 and 2 cylinders, the example inline three and V-twin, whose bands span a third of N or
 more) and systems whose bodies are cross-linked far beyond a chain (every rotor coupled to every other: the
 band as wide as the matrix) get the dense LU, where a band gains nothing (measured: the same time per step
