@@ -146,15 +146,23 @@ function differenceTraces(curves, plot, cycleDeg) {
   const reference = REFERENCE[plot] ?? DEFAULT_REFERENCE;
   const refLabel = MODEL_STYLE[reference]?.label ?? reference;
   const setup = (run) => JSON.stringify(run.spec);
+  const plain = (run) => !Object.keys(run.options ?? {}).length; // run with the server's default options
   const traces = [];
   for (const c of curves) {
-    if (c.part.model === reference) continue;
-    const candidates = curves.filter((r) => r.part.model === reference && r.suffix === c.suffix);
-    const ref = candidates.find((r) => r.run === c.run) ?? candidates.findLast((r) => setup(r.run) === setup(c.run));
+    const candidates = curves.filter((r) => r.part.model === reference && r.suffix === c.suffix && r !== c);
+    let ref, against = refLabel;
+    if (c.part.model === reference) {
+      // the reference model run with other options (e.g. parametric) is read against its default run
+      if (plain(c.run)) continue;
+      ref = candidates.findLast((r) => plain(r.run) && setup(r.run) === setup(c.run));
+      against = `${refLabel} (default options)`;
+    } else {
+      ref = candidates.find((r) => r.run === c.run) ?? candidates.findLast((r) => setup(r.run) === setup(c.run));
+    }
     const at = ref && periodicAt(ref.x, ref.y, c.x, cycleDeg);
     if (!at) continue;
-    const t = line(c.part, c.run, c.x, Float64Array.from(c.y, (v, i) => v - at[i]), `${c.suffix} − ${refLabel}`, c.extra);
-    t.meta.key = `${MODEL_STYLE[c.part.model]?.label ?? c.part.model} − ${refLabel} · ${c.run.tag}`;
+    const t = line(c.part, c.run, c.x, Float64Array.from(c.y, (v, i) => v - at[i]), `${c.suffix} − ${against}`, c.extra);
+    t.meta.key = `${MODEL_STYLE[c.part.model]?.label ?? c.part.model} − ${against} · ${c.run.tag}`;
     traces.push(t);
   }
   return traces;

@@ -147,3 +147,25 @@ def test_a_required_field_says_which_values_it_takes(page):
     # the drawing shows the secondary and its arc spring at once
     assert page.locator("#chain-drawing .chain-disk.secondary").count() == 1
     assert page.locator("#chain-drawing .chain-spring.dmf").count() == 1
+
+
+def test_parametric_frequency_is_told_apart_and_read_against_the_classic_run(page):
+    """Two frequency runs of one set-up, classic and with the option parametric: their names say which is which,
+    and the difference view shows parametric − classic per section (small against the section moment's range)."""
+    start_page(page, "mendes-2008-i6-diesel")
+    assert run_to_end(page, "Frequency").get_attribute("data-status") == "succeeded"
+    page.select_option("#options-model", "frequency")
+    page.locator('#group-solver select[data-path="parametric"]').select_option("true")
+    row = run_to_end(page, "Frequency")
+    assert row.get_attribute("data-status") == "succeeded", row.inner_text()
+    assert "[parametric=on]" in row.locator("label").inner_text()
+    page.select_option("#section-select", "1")
+    page.wait_for_function("() => document.getElementById('plot-section').data.length === 2")
+    classic, parametric = (t["y"] for t in traces(page, "plot-section"))
+    page.get_by_label("Difference view: curve − reference").check()
+    page.wait_for_function("() => document.getElementById('plot-section').data.length === 1")
+    (diff,) = traces(page, "plot-section")
+    assert "− frequency (default options)" in diff["name"] and "[parametric=on]" in diff["name"]
+    assert diff["y"] == pytest.approx([p - c for p, c in zip(parametric, classic, strict=True)], abs=1e-6)
+    span = max(classic) - min(classic)
+    assert 0 < max(abs(v) for v in diff["y"]) < 0.2 * span  # README: 1-2 % of the range, up to 6 % pointwise
