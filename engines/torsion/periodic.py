@@ -18,7 +18,9 @@ solved for harmonics -H..H of every inertia at once, a dense complex system of `
 The last unknown is the load: the periodic terms carry mean moments of second order (the gas moment's mean at
 the vibrating angle), so the steady state at the nominal speed needs a load ``load_nm + load_correction_nm``
 (the multibody model finds the same from the dissipated energy). The mean deflection of the first inertia is
-0 (the classic model's gauge). Loss factors stay exact per harmonic (``k (1 + i eta sign(h))``).
+0 (the classic model's gauge), a viscous damper ring's mean deflection its hub's (the classic model's static
+deflection: a ring coupled by damping alone carries no mean moment, and its mean angle is otherwise free). Loss
+factors stay exact per harmonic (``k (1 + i eta sign(h))``).
 
 The coefficients are truncated at harmonic 2 H of the cycle and the response at H: the excitation's own
 truncation. Valid while the vibration is small against the scale on which the moments vary with the crank angle
@@ -116,6 +118,10 @@ def periodic_response(model: TorsionModel, spec: Cranktrain, shaft_deg: np.ndarr
     for k, dof in enumerate(model.crank_dof):
         rhs[dof:size:n] += two_sided[k]
     zero = big_h * n  # row of harmonic 0, inertia 0
+    for s, (hub, ring) in enumerate(model.section_ends):
+        if model.stiffness_nm_per_rad[s] == 0.0:  # a viscous ring: no mean moment, its mean angle its hub's
+            a[zero + ring] = 0.0
+            a[zero + ring, zero + ring], a[zero + ring, zero + hub] = 1.0, -1.0
     rhs[zero + model.load_dof] -= load_nm
     a[zero + model.load_dof, size] = 1.0  # the load correction acts against the rotation on the load inertia
     a[size, zero] = 1.0  # gauge: the first inertia's mean deflection is 0

@@ -179,3 +179,17 @@ def test_the_harmonic_balance_is_bounded_before_it_runs():
     spec = preset("mendes-2008-i6-diesel")  # 9 inertias: at most 166 harmonics
     with pytest.raises(SpecError, match=r"options.harmonics.*at most 166 for a chain of 9 inertias"):
         run_frequency(spec, FrequencyOptions(parametric=True, harmonics=167, step_deg=0.25))
+
+
+def test_a_viscous_damper_ring_gets_the_classic_gauge():
+    """A ring coupled by damping alone has no mean moment and a free mean angle: it takes its hub's (no singular
+    system), and the parametric terms change its section's range by what they change the others'."""
+    spec = preset("example-i6-viscous-damper")
+    result = run_frequency(spec, FrequencyOptions(parametric=True))
+    classic = run_frequency(spec, FrequencyOptions(inertia_model="exact_mean"))
+    assert result.ok, result.message
+    ring = result.scalars["section_names"].index("pulley-viscous damper")
+    assert result.scalars["section_moment_mean_nm"][ring] == 0.0
+    assert abs(result.scalars["twist_mean_rad"][ring]) < 1e-12
+    ours, theirs = (np.ptp(r.series["section_moment_nm"][ring]) for r in (result, classic))
+    assert ours == pytest.approx(theirs, rel=0.02)
