@@ -66,9 +66,14 @@ WAL_CHECKPOINT_BYTES = 64 * 2**20  # Write-ahead log length that calls for a che
 ZLIB_HEADER = 0x78  # First byte of a zlib stream; a stored result's JSON starts with "{".
 
 
+def compressed(blob: bytes) -> bool:
+    """True for a stored result kept zlib-compressed (a very large one, or any of an older store)."""
+    return blob[:1] == bytes([ZLIB_HEADER])
+
+
 def result_text(blob: bytes) -> bytes:
-    """The JSON of a stored result: the blob itself, or inflated if it was stored compressed (any older result)."""
-    return zlib.decompress(blob) if blob[:1] == bytes([ZLIB_HEADER]) else blob
+    """The JSON of a stored result: the blob itself, or inflated if it was stored compressed."""
+    return zlib.decompress(blob) if compressed(blob) else blob
 
 
 @dataclass

@@ -360,3 +360,24 @@ def test_a_broken_model_module_is_left_out_not_fatal(client, monkeypatch, tmp_pa
     r = client.post("/api/jobs", json={"model": "broken", "spec": spec})
     assert_error_shape(r, 422)
     assert submit(client, spec)["status"] in ("queued", "succeeded")
+
+
+def test_a_compressed_result_goes_as_stored_to_a_client_that_accepts_deflate(client, spec):
+    """A result stored zlib-compressed (a very large one; here one stored so by hand) is sent as stored with
+    Content-Encoding: deflate when the client accepts it, inflated otherwise; the JSON is the same either way."""
+    import uuid
+    import zlib
+
+    text = json.dumps({"model": "kinetostatic", "status": "succeeded", "series": {"x": [0.5] * 1000}}).encode()
+    job_id = str(uuid.uuid4())
+    store = client.app.state.store
+    store._db.execute("INSERT INTO jobs (id, model, spec, options, hash, status, created_at, finished_at, result)"
+                      " VALUES (?, 'kinetostatic', '{}', '{}', ?, 'succeeded', 0, 0, ?)",
+                      (job_id, f"by hand {job_id}", zlib.compress(text, 1)))
+    r = client.get(f"/api/jobs/{job_id}/result", headers={"Accept-Encoding": "gzip, deflate"})
+    assert r.headers["content-encoding"] == "deflate" and r.content == text  # httpx inflates it
+    assert int(r.headers["content-length"]) < len(text)
+    for refused in ("identity", "gzip", "deflate;q=0", ""):
+        r = client.get(f"/api/jobs/{job_id}/result", headers={"Accept-Encoding": refused})
+        assert "content-encoding" not in r.headers and r.content == text, refused
+    assert client.get(f"/api/jobs/{job_id}/result", params={"format": "csv"}).text.startswith("x")

@@ -15,7 +15,7 @@ from starlette.concurrency import run_in_threadpool
 from backend.api.deps import RunnerDep, SettingsDep, StoreDep
 from backend.core.errors import ApiError
 from backend.export import result_csv
-from backend.jobs.store import JobRecord, JobStore, result_text
+from backend.jobs.store import JobRecord, JobStore, compressed, result_text
 from backend.jobs.submit import links, prepare, public, submit
 from backend.report import render_report
 from backend.schemas.errors import responses
@@ -125,14 +125,32 @@ def _waiters(request: Request) -> Waiters | None:
     return getattr(request.app.state, "waiters", None)
 
 
-def _result_text(store: JobStore, job: JobRecord) -> bytes:
-    """The stored result JSON of a finished job; 409 while there is none."""
+def _stored_result(store: JobStore, job: JobRecord) -> bytes:
+    """The stored result of a finished job (its JSON, or zlib of it); 409 while there is none."""
     if not job.final:
         raise ApiError(409, f"job {job.id} is {job.status}; its result is not ready", code="not_ready")
     blob = store.result(job.id) if job.has_result else None
     if blob is None:
         raise ApiError(409, f"job {job.id} {job.status} without a result: {job.message}", code="no_result")
-    return result_text(blob)
+    return blob
+
+
+def _result_text(store: JobStore, job: JobRecord) -> bytes:
+    """The stored result JSON of a finished job; 409 while there is none."""
+    return result_text(_stored_result(store, job))
+
+
+def _accepts_deflate(request: Request) -> bool:
+    """True if the request's Accept-Encoding names deflate (and not with q=0)."""
+    for item in request.headers.get("accept-encoding", "").split(","):
+        coding, _, params = item.partition(";")
+        if coding.strip().lower() == "deflate":
+            q = params.strip().lower().removeprefix("q=")
+            try:
+                return not params.strip() or float(q) > 0
+            except ValueError:
+                return False
+    return False
 
 
 @router.get("/{job_id}/result", response_model=ResultPublic,
@@ -140,8 +158,13 @@ def _result_text(store: JobStore, job: JobRecord) -> bytes:
 async def get_result(job_id: str, store: StoreDep, request: Request,
                      format: Literal["json", "csv"] = "json", wait: WaitQuery = 0.0):  # noqa: A002
     """The result JSON (the CLI's contract, sent as stored), or its series as CSV; 409 while there is no result.
-    With ``wait``, the request waits up to ``wait`` s for the job to be final first."""
-    job, text = await _final_job(store, job_id, wait, _waiters(request), read=_result_text)
+    With ``wait``, the request waits up to ``wait`` s for the job to be final first. A result stored compressed
+    (a very large one) goes as it is stored, ``Content-Encoding: deflate``, to a client that accepts it."""
+    job, blob = await _final_job(store, job_id, wait, _waiters(request), read=_stored_result)
+    if format == "json" and compressed(blob) and _accepts_deflate(request):
+        return Response(blob, media_type="application/json",
+                        headers={"Content-Encoding": "deflate", "Vary": "Accept-Encoding"})
+    text = await run_in_threadpool(result_text, blob) if compressed(blob) else blob  # inflating: not on the loop
     if format == "csv":
         csv = await run_in_threadpool(lambda: result_csv(json.loads(text)))
         return Response(csv, media_type="text/csv",
