@@ -101,10 +101,13 @@ class Chain:
 
 
 def load_body(spec: Cranktrain) -> str:
-    """The body the load acts on: the driveline, else the dual-mass flywheel's secondary, else crank 1."""
+    """The body the load acts on: the driveline, else the dual-mass flywheel's secondary, else a flywheel on its own
+    shaft, else crank 1 (which carries a lumped flywheel), as in the frequency model."""
     if spec.load.inertia_kgm2 is not None:
         return DRIVELINE
-    return SECONDARY if spec.flywheel.dual_mass is not None else "crank1"
+    if spec.flywheel.dual_mass is not None:
+        return SECONDARY
+    return FLYWHEEL if spec.flywheel.stiffness_nm_per_rad is not None else "crank1"
 
 
 def _body_of(spec: Cranktrain, name: str) -> str:

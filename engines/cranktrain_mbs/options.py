@@ -64,7 +64,7 @@ class RunupOptions:
     """Options of the multibody run-up (thesis 5.4, 5.5: transient torsional response over speed).
 
     speed_from_rpm, speed_to_rpm : speed range
-    mode : "drive" — the load body (driveline, dual-mass secondary or crank 1) is held on a linear speed
+    mode : "drive" — the load body (driveline, dual-mass secondary, flywheel or crank 1) is held on a linear speed
         ramp by a dynamometer: the mean gas moment at the ramp speed and the moment that accelerates the
         rigid shaft along the ramp fed forward, and a damper (``drive_damping_nms_per_rad``) between the
         ramp and the load body; the absolute dampers act about the ramp speed; "reduced_load" — the

@@ -9,7 +9,8 @@ one crank per throw (``Cranktrain.cranks``: without ``throws`` one per cylinder)
 damper ring, joined to the element it is ``attached_to``: a viscous damper by
 its damping only (its section has no stiffness), a tuned one by stiffness and damping. A flywheel without
 its own shaft stiffness is lumped onto crank 1 (a damper attached to it sits on crank 1). The load moment
-acts on the driveline inertia, else on the secondary mass, else on crank 1 (as before this module).
+acts on the driveline inertia, else on the secondary mass, else on a flywheel with its own shaft, else on crank 1
+(the thesis' chain, whose flywheel is lumped onto crank 1).
 
 Shared crank pins (V, W, boxer): a throw's inertia is its own (``crank_inertias_kgm2``) plus the slider-crank
 inertia of every cylinder on it (the crank's unbalanced mass once, each rod's big-end share and each oscillating
@@ -169,7 +170,9 @@ def equivalent_model(spec: Cranktrain, inertia_model: str = "frahme") -> Torsion
         hub = dof_of[damper.attached_to]
         sections.append((damper.stiffness_nm_per_rad or 0.0, damper.damping_nms_per_rad, 0.0))
         ends.append((hub, element(damper.name, damper.ring_inertia_kgm2)))
-    load_dof = 0 if (load.inertia_kgm2 is not None or fw.dual_mass is not None) else crank_dof[0]
+    # the load end of the main line: the driveline, the secondary, a flywheel on its own shaft; else crank 1
+    load_dof = 0 if (load.inertia_kgm2 is not None or fw.dual_mass is not None or flywheel_dof is not None) \
+        else crank_dof[0]
     absolute[load_dof] += loads.damping_nms_per_rad(load)
     table = np.array(sections, dtype=float).reshape(-1, 3)
     crank_sections = np.arange(crank_dof[0], crank_dof[0] + n_crank - 1)

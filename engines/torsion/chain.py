@@ -71,7 +71,8 @@ class TorsionModel:
     crank_dof : (n_cranks,) index of every crank's (throw's) inertia in the chain
     crank_sections : (n_cranks - 1,) index of every crankshaft section (crank k to k + 1) among the sections
     flywheel_dof : index of a separate flywheel inertia, or None when it is lumped onto crank 1
-    load_dof : the inertia that carries the load (crank 1 unless a dual-mass flywheel or a driveline)
+    load_dof : the inertia that carries the load (the driveline, the dual-mass secondary, a flywheel on its own
+        shaft, else crank 1)
     names : (n,) label of every degree of freedom
     loss_factor : (n - 1,) hysteretic loss factor of every section (default 0)
     section_ends : (n - 1, 2) the inertias each section joins, load side first (default: a chain)

@@ -214,7 +214,7 @@ def run_frequency(spec: Cranktrain, options: FrequencyOptions | None = None, pro
         "shaft_deg": shaft_deg,
         "section_moment_nm": [moment_series[s] for s in sec],
         "twist_rad": [twist_series[s] for s in sec],
-        "omega_rad_s": speed_series[model.load_dof],
+        "omega_rad_s": speed_series[model.crank_dof[0] if model.load_dof == model.flywheel_dof else model.load_dof],
         "crank_speed_rad_s": [speed_series[d] for d in model.crank_dof],
     }
     if model.flywheel_dof is not None:

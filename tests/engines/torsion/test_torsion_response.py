@@ -126,15 +126,18 @@ def test_dominant_orders_are_the_spectrum_of_the_section_moment():
         assert row[0]["amplitude_nm"] == pytest.approx(amp[1:].max(), rel=1e-12)
 
 
-def test_separate_flywheel_shaft_carries_no_mean_moment():
+def test_separate_flywheel_shaft_carries_the_load():
+    """A flywheel on its own shaft is the load end of the chain (the load leaves the engine through it): its shaft
+    carries the whole mean gas moment, crank 1-crank 2 the mean moment of crank 2 (MODEL.md: a section carries the
+    mean moments of the cranks on its far side from the load)."""
     spec = thesis_2cyl_gas().with_changes(flywheel=Flywheel(inertia_kgm2=1.0, stiffness_nm_per_rad=2e5))
     result = run_frequency(spec)
     assert result.scalars["dof_names"] == ["flywheel", "crank 1", "crank 2"]
-    assert result.scalars["flywheel_section_moment_mean_nm"] == pytest.approx(0.0, abs=1e-9)
+    gas = mean_gas_moment_nm(spec)
+    assert result.scalars["flywheel_section_moment_mean_nm"] == pytest.approx(gas.sum(), rel=1e-9)
     # The crankshaft sections come first (unchanged), the flywheel shaft is appended (issue 14: every section).
     assert result.scalars["section_names"] == ["crank 1-crank 2", "flywheel-crank 1"]
-    assert_allclose(result.scalars["section_moment_mean_nm"], [mean_gas_moment_nm(spec)[1], 0.0], rtol=1e-9,
-                    atol=1e-9)
+    assert_allclose(result.scalars["section_moment_mean_nm"], [gas[1], gas.sum()], rtol=1e-9)
     assert len(result.series["section_moment_nm"]) == 2 and "flywheel_speed_rad_s" in result.series
     assert_allclose(result.series["section_moment_nm"][1], result.series["flywheel_section_moment_nm"])
     assert len(result.scalars["natural_frequencies_hz"]) == 2
