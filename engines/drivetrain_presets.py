@@ -31,6 +31,8 @@ MENDES_LOSS_FACTOR = 0.035  # Relative (hysteretic) damping of every shaft.
 MENDES_ABSOLUTE_DAMPING = 2.0  # At every throw [Nm s/rad].
 MENDES_RADIUS_M, MENDES_ROD_M, MENDES_BORE_M, MENDES_M_OSC_KG = 0.137 / 2, 0.207, 0.105, 2.521
 MENDES_FIRING_ORDER = (1, 5, 3, 6, 2, 4)
+MENDES_CYLINDER_PITCH_M = 0.13  # Assumed (the paper's torsional model has none): 1.24 bores, as heavy-duty sixes
+# are built; only the free moments and the mount reactions use it.
 CURVE_STEP_DEG = 1.0  # The digitised curve, linearly interpolated onto this uniform grid.
 MPA = 1e6  # Pa per MPa.
 
@@ -60,7 +62,7 @@ def mendes_2008_i6_diesel() -> Cranktrain:
     return Cranktrain(
         name="six-cylinder diesel, Mendes et al. 2008",
         speed_rpm=1800.0,
-        cylinders=firing_order_cylinders(list(MENDES_FIRING_ORDER), 120.0),
+        cylinders=firing_order_cylinders(list(MENDES_FIRING_ORDER), 120.0, axial_pitch_m=MENDES_CYLINDER_PITCH_M),
         geometry=Geometry(crank_radius_m=MENDES_RADIUS_M, rod_length_m=MENDES_ROD_M, bore_m=MENDES_BORE_M),
         masses=Masses(piston_kg=MENDES_M_OSC_KG, crank_inertia_kgm2=MENDES_THROW_INERTIAS_KGM2[2] - frahme),
         crankshaft=Crankshaft(stiffness_nm_per_rad=MENDES_SECTION_STIFFNESS, relative_damping_nms_per_rad=(0.0,),
