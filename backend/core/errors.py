@@ -5,6 +5,7 @@ engine :class:`~engines.description.errors.SpecError` keeps its ``.field``. A ca
 unexpected and answers with the same shape (status 500) as a last resort.
 """
 
+import dataclasses
 import logging
 
 from fastapi import FastAPI, Request
@@ -12,6 +13,8 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from engines.description import fields as fd
+from engines.description.cranktrain import Cranktrain
 from engines.description.errors import SpecError
 
 log = logging.getLogger("cranksim.api")
@@ -70,11 +73,37 @@ def loc_path(loc) -> str:
     return out
 
 
+def _declared_field(loc) -> fd.FieldInfo | None:
+    """The description field a pydantic ``loc`` ends at (its tail below ``spec``, or the body itself), or None."""
+    parts = [p for p in loc if isinstance(p, str) and p not in UNION_TAGS]
+    for start in range(len(parts)):
+        cls, found = Cranktrain, None
+        for name in parts[start:]:
+            field = next((f for f in dataclasses.fields(cls) if f.name == name), None) if cls else None
+            found = fd.info(field) if field is not None else None
+            if found is None:
+                break
+            cls = found.cls
+        if found is not None:
+            return found
+    return None
+
+
+def _missing_message(loc) -> str:
+    """'required' with the allowed range of the missing field, when it is a declared number."""
+    found = _declared_field(loc)
+    if found is not None and found.kind in ("number", "numbers"):
+        return f"required: a value in {found.interval()}"
+    return "required"
+
+
 def _validation_fields(errors) -> list[dict]:
     fields, seen = [], set()
     for e in errors:
         path = loc_path(e.get("loc", ())) or "body"  # an error of the whole body (missing, not an object)
         message = str(e.get("msg", "invalid"))
+        if e.get("type") == "missing":
+            message = _missing_message(e.get("loc", ()))
         if e.get("type") == "json_invalid":
             path, message = "body", f"invalid JSON: {e.get('ctx', {}).get('error', message)}"
         if path in seen:

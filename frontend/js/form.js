@@ -470,10 +470,10 @@ function inputRange(fs) {
   return `${v.minimum !== undefined ? "[" : "("}${end(lo, "-inf")}, ${end(hi, "inf")}${v.maximum !== undefined ? "]" : ")"} ${unit.label}`;
 }
 
-/** The API's "Field required" says neither what nor how much: name the range the input takes. */
+/** A missing field ("required: a value in <SI range>" from the API): name the range in the unit the input shows. */
 function messageFor(error, input) {
   const text = String(error.message);
-  if (!/^field required$/i.test(text) || input.dataset.target !== "spec") return text;
+  if (!/^(field )?required\b/i.test(text) || input.dataset.target !== "spec") return text;
   const fs = fieldAt(input.dataset.path);
   const range = fs ? inputRange(fs) : "";
   return range ? `required: a value in ${range}` : "required";

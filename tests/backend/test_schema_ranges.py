@@ -12,6 +12,8 @@ import math
 
 import pytest
 
+from engines.description.cranktrain import to_dict
+from engines.presets import preset
 from tests.backend.conftest import make_settings
 
 SKIP_OPTIONS = {"test-sleep"}  # The test-only model; its options are not a contract.
@@ -210,3 +212,17 @@ def test_unknown_option_is_refused_everywhere(api, spec):
     assert r.status_code == 422 and r.json()["fields"][0]["path"] == "options.cycles"
     assert "allowed: steps_per_rev" in r.json()["fields"][0]["message"]
     assert api.post("/api/models/nope/validate", json={}).status_code == 404
+
+
+def test_a_missing_number_is_named_with_its_range(client):
+    """A required number left out: 422 naming the field and the range it takes (not pydantic's bare text)."""
+    data = to_dict(preset("example-i4-dual-mass-flywheel"))
+    del data["flywheel"]["dual_mass"]["secondary_inertia_kgm2"]
+    r = client.post("/api/jobs", json={"model": "frequency", "spec": data})
+    assert r.status_code == 422
+    assert r.json()["fields"] == [{"path": "spec.flywheel.dual_mass.secondary_inertia_kgm2",
+                                   "message": "required: a value in (0, 1e+06] kg m^2"}]
+    geometry = to_dict(preset("thesis-2cyl-gas"))
+    del geometry["geometry"]["crank_radius_m"]
+    assert client.post("/api/validate", json=geometry).json()["fields"] == [
+        {"path": "geometry.crank_radius_m", "message": "required: a value in (0, 0.5] m"}]

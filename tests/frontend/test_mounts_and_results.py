@@ -132,8 +132,8 @@ def test_damper_design_draws_its_envelopes_and_its_damping_applies_to_the_damper
 
 
 def test_a_required_field_says_which_values_it_takes(page):
-    """The API's 'Field required' names no range; the page adds the field's range from the schema, in the unit
-    its input shows (here the secondary inertia of a dual-mass flywheel switched on)."""
+    """The API names a missing field's range in SI units; the page names it in the unit its input shows, from the
+    schema (here the secondary inertia of a dual-mass flywheel switched on)."""
     start_page(page, "thesis-4cyl-gas")
     page.locator('[data-toggle="flywheel.dual_mass"]').check()
     page.wait_for_selector("#validation-status[data-state=invalid]")
