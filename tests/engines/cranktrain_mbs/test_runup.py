@@ -238,6 +238,7 @@ def test_dual_mass_flywheel_run_up_passes_its_resonance_on_the_stops():
     assert (off.max() > RAMP_TOLERANCE) == any("left the ramp" in w for w in result.warnings)
 
 
+@pytest.mark.slow  # 1 s compiled, 35-40 s on the numpy path
 @pytest.mark.parametrize("name", ["thesis-2cyl-gas", "thesis-4cyl-gas"])
 def test_reduced_load_accelerates_as_the_net_moment_over_the_inertia(name):
     """The thesis' run-up: a constant load of half the nominal mean gas moment; the cycle mean speeds rise at
