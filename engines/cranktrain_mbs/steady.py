@@ -209,6 +209,19 @@ def _status_failure(spec, run: _Integration, options, stats) -> ModelResult | No
     return None
 
 
+def speed_scalars(spec: Cranktrain, run: _Integration, options: MbsOptions) -> dict:
+    """``mean_speed_rpm`` (of the reported cycles), ``speed_drift_per_cycle_rpm`` and ``cycle_mean_speeds_rpm``
+    of a run, from the crank angle tracked at every step (the stored rows begin at the last settle cycle)."""
+    cycle = math.radians(spec.cycle_deg)
+    bounds = CubicSpline(run.sim.tracked[:, 0] - run.model.pin_offsets_rad[0], run.sim.tracked_t)(
+        np.arange(options.total_cycles + 1) * cycle)
+    cycle_speeds_rpm = rad_s_to_rpm(cycle / np.diff(bounds))
+    kept = bounds[-1] - bounds[options.settle_cycles]
+    return {"mean_speed_rpm": rad_s_to_rpm(options.cycles * cycle / kept),
+            "speed_drift_per_cycle_rpm": float(np.diff(cycle_speeds_rpm)[-1]) if options.total_cycles > 1 else 0.0,
+            "cycle_mean_speeds_rpm": cycle_speeds_rpm.tolist()}
+
+
 def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_rev: int):
     """Series, per-cylinder series and scalars of the reported cycles."""
     model, sim = run.model, run.sim
@@ -216,9 +229,6 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
     cycle_rev = spec.cycle_deg / 360.0
     shaft_rad = sim.coordinate("crank1") - model.pin_offsets_rad[0]
     start = options.settle_cycles * cycle
-    # cycle boundaries from the crank angle at every step (the stored rows begin at the last settle cycle)
-    bounds = CubicSpline(sim.tracked[:, 0] - model.pin_offsets_rad[0], sim.tracked_t)(
-        np.arange(options.total_cycles + 1) * cycle)
     # The reported cycles (and a margin for the spline) get the consistent index-1 velocities and
     # multipliers: the index-3 ones carry an O(h) error of 0.4 % of the free-force amplitude at 400 steps/rev.
     first = max(0, int(np.searchsorted(shaft_rad, start)) - SPLINE_MARGIN_ROWS)
@@ -227,9 +237,8 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
     per_cycle = steps_per_rev * int(round(cycle_rev))
     grid = start + np.arange(per_cycle * options.cycles) * cycle / per_cycle  # every reported cycle
     series = resample(h, grid)
-    cycle_speeds_rpm = rad_s_to_rpm(cycle / np.diff(bounds))
-    kept = bounds[-1] - bounds[options.settle_cycles]
-    mean_omega = options.cycles * cycle / kept
+    speeds = speed_scalars(spec, run, options)
+    mean_omega = rpm_to_rad_s(speeds["mean_speed_rpm"])
     omega = series["omega_rad_s"]
     per_crank = {name: series.pop(name) for name in ("piston_travel_m", "cylinder_free_force_vertical_n",
                                                      "cylinder_free_force_horizontal_n", "bearing_force_vertical_n",
@@ -250,11 +259,8 @@ def _reduce(spec: Cranktrain, run: _Integration, options: MbsOptions, steps_per_
                   "bearing_force_horizontal_n": per_crank["bearing_force_horizontal_n"][k], **layout_cylinders[k]}
                  for k in range(spec.n_cylinders)]
     sections = series["section_moment_nm"]
-    drift = float(np.diff(cycle_speeds_rpm)[-1]) if options.total_cycles > 1 else 0.0
     scalars = {
-        "mean_speed_rpm": rad_s_to_rpm(mean_omega),
-        "speed_drift_per_cycle_rpm": drift,
-        "cycle_mean_speeds_rpm": cycle_speeds_rpm.tolist(),
+        **speeds,
         "cyclic_irregularity": float((omega.max() - omega.min()) / mean_omega),
         "omega_min_rad_s": float(omega.min()),
         "omega_max_rad_s": float(omega.max()),
@@ -347,7 +353,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         failure = _status_failure(spec, run, options, stats)
         if failure is not None:
             return failure
-        series, cylinders, scalars = _reduce(spec, run, options, steps)
+        scalars = speed_scalars(spec, run, options)  # whether to repeat: the speeds alone, before any recovery
         if not hold or not has_dampers(run.model.chain) or iterations >= LOAD_ITERATIONS:
             break
         if not speed_warnings(spec, scalars, options.speed_tolerance):
@@ -361,6 +367,7 @@ def run_mbs(spec: Cranktrain, options: MbsOptions | None = None, progress=None) 
         else:
             dissipated = dissipated_moment_nm(run.model, run.sim, math.radians(spec.cycle_deg))
         iterations += 1
+    series, cylinders, scalars = _reduce(spec, run, options, steps)
     share_done = (work[0] * (iterations + 1)) / (work[0] * (iterations + 1) + work[1])
     if choice is not None and choice.mode:
         stats.update({"highest_mode_hz": choice.frequency_hz, "highest_mode_steps_per_period": choice.steps_per_period,
