@@ -35,7 +35,8 @@ export const validate = (spec) => request("POST", "/api/validate", spec);
 export const getSchema = () => request("GET", "/api/schema");
 export const validateOptions = (model, options) => request("POST", `/api/models/${encodeURIComponent(model)}/validate`, options);
 export const submitJob = (model, spec, options) => request("POST", "/api/jobs", { model, spec, options });
-export const getJob = (id) => request("GET", `/api/jobs/${id}`);
+/** The job's status; with `waitS` the server answers as soon as the job is final, or after waitS seconds. */
+export const getJob = (id, waitS = 0) => request("GET", `/api/jobs/${id}${waitS > 0 ? `?wait=${waitS}` : ""}`);
 export const getResult = (id) => request("GET", `/api/jobs/${id}/result`);
 export const cancelJob = (id) => request("DELETE", `/api/jobs/${id}`);
 export const resultCsvUrl = (id) => `/api/jobs/${id}/result?format=csv`;

@@ -251,9 +251,8 @@ function schedulePreview(spec) {
     try {
       const job = await api.submitJob("kinetostatic", spec, {});
       let status = job;
-      for (let i = 0; i < 200 && !["succeeded", "failed", "cancelled"].includes(status.status); i++) {
-        await new Promise((r) => setTimeout(r, 150));
-        status = await api.getJob(job.id);
+      for (let i = 0; i < 60 && !["succeeded", "failed", "cancelled"].includes(status.status); i++) {
+        status = await api.getJob(job.id, 0.5); // the server answers at the job's end (30 s at most in all)
       }
       if (status.status === "succeeded") {
         const result = await api.getResult(job.id);

@@ -5,8 +5,8 @@ import * as api from "./api.js";
 import { MODEL_STYLE } from "./plots.js";
 import { fmt } from "./units.js";
 
-const POLL_MS = 250; // Longest interval between status polls of a running job ...
-const FIRST_POLL_MS = 20; // ... the first comes this soon and the interval doubles: a quick job shows at once.
+const POLL_MS = 250; // A status request waits this long on the server (?wait=): the end shows at once, progress
+const MIN_POLL_MS = 20; // at this rate; a request answered sooner without the end (a stopping server) waits this.
 const DONE = new Set(["succeeded", "failed", "cancelled"]);
 
 /**
@@ -116,12 +116,16 @@ export class Runs {
   }
 
   async poll(run) {
-    let wait = FIRST_POLL_MS;
     while (!DONE.has(run.status)) {
-      await new Promise((r) => setTimeout(r, wait));
-      wait = Math.min(POLL_MS, 2 * wait);
-      if (run.status === "cancelling") continue;
-      const job = await api.getJob(run.jobId);
+      if (run.status === "cancelling") {
+        await new Promise((r) => setTimeout(r, MIN_POLL_MS));
+        continue;
+      }
+      const asked = performance.now();
+      const job = await api.getJob(run.jobId, POLL_MS / 1000);
+      if (!DONE.has(job.status) && performance.now() - asked < MIN_POLL_MS) {
+        await new Promise((r) => setTimeout(r, MIN_POLL_MS));
+      }
       if (run.status === "cancelling" && !DONE.has(job.status)) continue;
       run.progress = Number.isFinite(job.progress) ? job.progress : run.progress;
       run.message = job.message ?? "";

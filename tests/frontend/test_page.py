@@ -445,3 +445,16 @@ def test_form_is_up_before_plotly_runs(page):
     assert page.evaluate("() => document.querySelectorAll('script[src*=plotly]').length") == 1
     assert page.evaluate("() => (document.getElementById('plot-torque').data || []).length") == 0  # drawn empty
     assert page.locator("#plot-torque .main-svg").count() >= 1
+
+
+def test_the_page_learns_of_a_job_end_from_a_waiting_status_request(page):
+    """Status requests carry ?wait= (the server answers at the job's end or after the wait): a quick job takes one
+    or two of them, not a train of polls, and the run shows succeeded."""
+    start_page(page)
+    asked = []
+    page.on("request", lambda r: asked.append(r.url) if re.search(r"/api/jobs/[^/?]+(\?|$)", r.url) else None)
+    assert run_to_end(page, "Kinetostatic").get_attribute("data-status") == "succeeded"
+    statuses = [u for u in asked if "/result" not in u]
+    assert statuses and all("wait=" in u for u in statuses), statuses  # the run's and the gas preview's
+    ran = [u for u in statuses if "wait=0.25" in u]
+    assert 1 <= len(ran) <= 3, statuses
