@@ -1,4 +1,4 @@
-"""Example engine layouts (illustrative data, not a real engine's): inline, V, boxer, shared crank pins.
+"""Example engine layouts (illustrative data, not a real engine's): inline, V, W, boxer, shared crank pins.
 
 Each factory returns a valid description with explicit ``throws`` and gas pressure from the shipped
 curve at 4000 rpm; dimensions and masses are typical of passenger-car engines of the kind, rounded.
@@ -125,6 +125,28 @@ def example_vtwin90() -> Cranktrain:
     return _with_helper(spec, (1.0,))
 
 
+def w12_cylinders(pitch: float, rod_offset: float) -> tuple[list[Throw], list[Cylinder]]:
+    """Throws and cylinders of a broad-arrow W12: three banks of four at -60, 0 and +60 deg on a flat-plane
+    crank (pins 0/180/180/0), three rods side by side on each pin; each bank fires as an inline four
+    (1-2-4-3) and the banks interleave, so the twelve cylinders fire every 60 deg."""
+    angles = (0.0, 180.0, 180.0, 0.0)
+    throws = [Throw(angle_deg=a, axial_position_m=round(j * pitch, 6)) for j, a in enumerate(angles)]
+    cylinders = []
+    for side, bank in enumerate((-60.0, 0.0, 60.0)):
+        for j, angle in enumerate(angles):
+            tdc = (angle + bank) % 360.0
+            cylinders.append(Cylinder(firing_deg=tdc + (360.0 if j in (2, 3) else 0.0), bank_deg=bank, throw=j,
+                                      axial_position_m=round(j * pitch + (side - 1) * rod_offset, 6)))
+    return throws, cylinders
+
+
+def example_w12_broad_arrow() -> Cranktrain:
+    """Broad-arrow W12: three banks of four at 60 deg, flat-plane crank, three rods per pin, firing every 60 deg
+    (illustrative data)."""
+    throws, cylinders = w12_cylinders(0.115, 0.018)
+    return _engine("broad-arrow W12", cylinders, throws, scale=1.1, flywheel_kgm2=0.6)
+
+
 LAYOUT_PRESETS = {
     "example-i3": example_i3,
     "example-i4-lanchester": example_i4_lanchester,
@@ -133,4 +155,5 @@ LAYOUT_PRESETS = {
     "example-v8-crossplane": example_v8_crossplane,
     "example-boxer4": example_boxer4,
     "example-vtwin90": example_vtwin90,
+    "example-w12-broad-arrow": example_w12_broad_arrow,
 }

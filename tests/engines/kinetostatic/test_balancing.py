@@ -85,6 +85,20 @@ def test_lanchester_shafts_from_the_helper():
     assert result.scalars["balanced_description"]["balancing"]["balance_shafts"][0]["speed_ratio"] in (-2, 2)
 
 
+def test_broad_arrow_w12_second_order_forces_are_2_and_6_m_r_w2_A2():
+    """Three flat-plane fours at -60/0/+60 deg: each bank's second-order force 4 m r w^2 A2 cos 2(phi - b) along its
+    axis; summed, vertical sum_b cos 2(phi - b) cos b = cos(2 phi) / 2 and lateral sum_b cos 2(phi - b) sin b =
+    3 sin(2 phi) / 2, first order zero (each bank is balanced)."""
+    from engines.layout_presets import w12_cylinders
+
+    throws, cylinders = w12_cylinders(PITCH, 0.0)
+    s = kin(engine(throws, cylinders))
+    assert s["free_force_vertical_order2_n"] == pytest.approx(2 * UNIT * A2, rel=1e-5)
+    assert s["free_force_horizontal_order2_n"] == pytest.approx(6 * UNIT * A2, rel=1e-5)
+    assert max(s["free_force_vertical_order1_n"], s["free_force_horizontal_order1_n"]) < 1e-9 * UNIT
+    assert sorted(c.firing_deg for c in cylinders) == [60.0 * k for k in range(12)]  # even firing
+
+
 def test_inline_three_forces_vanish_and_moments_are_sqrt3():
     spec = inline((0.0, 240.0, 120.0), (0.0, 240.0, 480.0))
     s = kin(spec)
