@@ -148,7 +148,8 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
     model = equivalent_model(spec, "crank_only")
     bodies = tuple(_body_of(spec, name) for name in model.names)
     reference_hz = float(modes(equivalent_model(spec)).natural_frequencies_hz[0]) if model.has_loss_factor else 0.0
-    fit = equivalent_dampers(equivalent_model(spec, "exact_mean"), excited_hz(spec)) if model.has_loss_factor else None
+    exact = equivalent_model(spec, "exact_mean")  # the same chain with the slider-cranks' mean inertia
+    fit = equivalent_dampers(exact, excited_hz(spec)) if model.has_loss_factor else None
     sections = []
     for s in range(model.n_sections):
         a, b = (int(x) for x in model.section_ends[s])
@@ -176,9 +177,9 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
             x[b] = x[a] + (static[s] / section.stiffness if section.stiffness > 0.0 else 0.0)
     rates = np.zeros(model.n_dof)
     if twisted and stiffness_factor == 1.0:  # on the periodic vibration, about the rigid shaft's motion
-        swing, rates = vibration_at_start(spec)
+        swing, rates = vibration_at_start(spec, exact)
         x = x + swing
-        rates = rates - np.average(rates, weights=equivalent_model(spec, "exact_mean").inertia_kgm2)
+        rates = rates - np.average(rates, weights=exact.inertia_kgm2)
     x = x - x[model.crank_dof[0]] if twisted else np.zeros(model.n_dof)
     load_damping = spec.load.coefficient_nms_per_rad if spec.load.kind == "damping" else 0.0
     absolute = []
@@ -192,18 +193,18 @@ def plan_chain(spec: Cranktrain, stiffness_factor: float = 1.0, twisted: bool = 
                  load_body(spec), reference_hz, _inertias(spec), fit, dict(zip(bodies, rates.tolist(), strict=True)))
 
 
-def vibration_at_start(spec: Cranktrain) -> tuple[np.ndarray, np.ndarray]:
-    """The periodic vibration of the chain at shaft angle 0 by the classic frequency model (orders above 0, the
-    exact mean inertia, the dual-mass flywheel linearised): deflection [rad] and its rate [rad/s] of every
-    inertia, (n,) each. The start of a run on it leaves only the nonlinear part of the vibration to settle."""
+def vibration_at_start(spec: Cranktrain, exact) -> tuple[np.ndarray, np.ndarray]:
+    """The periodic vibration of the chain at shaft angle 0 by the classic frequency model on ``exact`` (the chain
+    of ``spec`` with the exact mean inertia; orders above 0, the dual-mass flywheel linearised): deflection [rad]
+    and its rate [rad/s] of every inertia, (n,) each. The start of a run on it leaves only the nonlinear part of
+    the vibration to settle."""
     from engines.kinetostatic.model import crank_moments_nm, shaft_grid_deg  # noqa: PLC0415
-    from engines.torsion.assembly import equivalent_model, throw_moments  # noqa: PLC0415
+    from engines.torsion.assembly import throw_moments  # noqa: PLC0415
     from engines.torsion.chain import cycle_spectrum, forced_response  # noqa: PLC0415
 
     shaft_deg = shaft_grid_deg(spec, START_STEP_DEG)
     eps = cycle_spectrum(throw_moments(spec, crank_moments_nm(spec, shaft_deg)), spec.gas.harmonics)
-    resp = forced_response(equivalent_model(spec, "exact_mean"), spec.omega_rad_s * 360.0 / spec.cycle_deg, eps,
-                           0.0, static_moments=False)
+    resp = forced_response(exact, spec.omega_rad_s * 360.0 / spec.cycle_deg, eps, 0.0, static_moments=False)
     return resp.deflection[:, 0].sum(axis=-1).real, resp.velocity[:, 0].sum(axis=-1).real
 
 
